@@ -1,0 +1,4 @@
+# One benchmark program per folder; bench/X/Y_bench.cc measures X/Y.cc.
+corridor_add_bench_dir(bench_core_models bench/core/models corridor_models)
+corridor_add_bench_dir(bench_core_plant bench/core/plant corridor_plant)
+corridor_add_bench_dir(bench_core_solver bench/core/solver corridor_solver)

@@ -1,0 +1,48 @@
+#include "cli/commands.h"
+
+#include <fmt/format.h>
+
+#include <exception>
+#include <iostream>
+
+#include "core/common/error.h"
+#include "corridor/version.h"
+
+namespace corridor::cli {
+
+int Main(int argc, char** argv) {
+  CLI::App app{"Corridor: Monte Carlo dispersion and robustness analysis for hypersonic entry "
+               "guidance by convex optimization"};
+  app.set_version_flag("--version", std::string("corridor ") + kVersion);
+  app.require_subcommand(1);
+  app.fallthrough(false);
+
+  Action action;
+  RegisterSimulate(app, action);
+  // RegisterSocp(app, action);  (added by the solver work)
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "corridor: command line: " << e.what() << "\n"
+              << "Run 'corridor --help' or 'corridor COMMAND --help' for usage.\n";
+    return kExitBadInput;
+  }
+  try {
+    return action ? action() : kExitBadInput;
+  } catch (const InputError& e) {
+    std::cerr << "corridor: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "corridor: run-time failure: " << e.what() << "\n";
+    return kExitRuntimeFailure;
+  }
+}
+
+}  // namespace corridor::cli

@@ -1,0 +1,11 @@
+# One GoogleTest executable per folder; tests/X/Y_test.cc tests X/Y.cc.
+corridor_add_test_dir(test_core_common tests/core/common corridor_common)
+corridor_add_test_dir(test_core_models tests/core/models corridor_models)
+corridor_add_test_dir(test_core_plant tests/core/plant corridor_plant)
+corridor_add_test_dir(test_core_mission tests/core/mission corridor_mission)
+corridor_add_test_dir(test_core_solver tests/core/solver corridor_solver)
+corridor_add_test_dir(test_core_h5 tests/core/h5 corridor_h5)
+corridor_add_test_dir(test_dispersions tests/dispersions corridor_dispersions)
+corridor_add_test_dir(test_montecarlo tests/montecarlo corridor_montecarlo)
+corridor_add_test_dir(test_reports tests/reports corridor_reports)
+corridor_add_test_dir(test_cli tests/cli corridor_core nlohmann_json::nlohmann_json)
