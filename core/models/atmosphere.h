@@ -1,0 +1,81 @@
+#pragma once
+// Atmosphere models: density and its altitude derivative on geometric altitude.
+//
+// Models are pure, const and thread-safe: one instance may be shared by every
+// worker thread of a campaign. Each returns the density and d(density)/dh of
+// the same model, so linearizations are consistent with what the plant flies.
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace corridor::models {
+
+struct DensitySample {
+  double density_kg_m3 = 0.0;
+  double density_gradient_kg_m4 = 0.0;  // d(density)/d(altitude)
+};
+
+class AtmosphereModel {
+ public:
+  virtual ~AtmosphereModel() = default;
+  // Density and its derivative at geometric altitude `altitude_m`. Defined for
+  // every finite altitude (see each model for its range of validity).
+  virtual DensitySample Evaluate(double altitude_m) const = 0;
+  virtual std::string Describe() const = 0;
+  double Density(double altitude_m) const { return Evaluate(altitude_m).density_kg_m3; }
+};
+
+// rho(h) = rho0 exp(-h / hs).
+class ExponentialAtmosphere final : public AtmosphereModel {
+ public:
+  ExponentialAtmosphere(double density0_kg_m3, double scale_height_m);
+  DensitySample Evaluate(double altitude_m) const override;
+  std::string Describe() const override;
+
+ private:
+  double density0_kg_m3_;
+  double scale_height_m_;
+};
+
+// The 1976 U.S. Standard Atmosphere on geometric altitude.
+//
+// From 0 to 86 km it is the standard's exact definition: seven layers of
+// linear molecular-scale temperature in geopotential altitude, hydrostatic
+// pressure, density from the perfect-gas law with the sea-level molecular
+// weight. From 86 to 150 km, where the standard integrates the diffusion of
+// each species, the model interpolates the standard's published density table
+// (90, 95, 100, 110, 115, 120, 130 and 150 km; the 86 km value is the lower
+// model's own, 6.958e-6 kg/m^3) with a cubic spline in ln(density) whose
+// slope at 86 km equals the lower model's, so density and its gradient are
+// continuous everywhere. Between knots the spline follows the smooth
+// log-density curve; the interpolation error is estimated at a few tenths of
+// a percent (about 1 % where knots are 10 km apart, leaving one knot out
+// shows the scale). Above 150 km the density decays
+// exponentially with the spline's scale height at 150 km. Below 0 m the
+// lowest layer is extended (the formulas remain valid to about -5 km).
+class Us76Atmosphere final : public AtmosphereModel {
+ public:
+  Us76Atmosphere();
+  DensitySample Evaluate(double altitude_m) const override;
+  std::string Describe() const override { return "us76"; }
+
+  // Temperature (K) of the lower model (molecular-scale temperature) for
+  // 0 <= altitude_m <= 86 km; used by tests against the standard's tables.
+  static double LowerTemperatureK(double altitude_m);
+
+ private:
+  struct Spline {
+    std::vector<double> z_m, y, m;  // knots, ln(density), slopes d ln(rho)/dz
+  };
+  DensitySample EvaluateLower(double altitude_m) const;
+  Spline upper_;
+};
+
+// Builds the named model ("us76" or "exponential").
+std::shared_ptr<const AtmosphereModel> MakeUs76Atmosphere();
+std::shared_ptr<const AtmosphereModel> MakeExponentialAtmosphere(double density0_kg_m3,
+                                                                  double scale_height_m);
+
+}  // namespace corridor::models

@@ -1,0 +1,200 @@
+#include "core/models/entry_dynamics.h"
+
+#include <unsupported/Eigen/AutoDiff>
+
+#include <cmath>
+
+#include "core/common/error.h"
+
+namespace corridor::models {
+namespace {
+
+using AD = Eigen::AutoDiffScalar<Vector7>;
+
+// Value of a scalar, for double and AutoDiff alike.
+double ValueOf(double x) { return x; }
+double ValueOf(const AD& x) { return x.value(); }
+
+// f(x) with df/dx = gradient, applied through the chain rule to the argument.
+double Chain(double f, double /*gradient*/, double /*argument*/) { return f; }
+AD Chain(double f, double gradient, const AD& argument) {
+  return AD(f, gradient * argument.derivatives());
+}
+
+// Nominal environment shared by the optimizer-model evaluations.
+const EnvironmentDispersion& Nominal() {
+  static const EnvironmentDispersion nominal;
+  return nominal;
+}
+
+struct Forces {
+  // Dimensionless lift and drag accelerations (units of g0).
+  template <typename T>
+  static void Evaluate(const EntryModel& model, double lift_drag_factor, const T& r, const T& v,
+                       const EnvironmentDispersion& env, T& lift, T& drag) {
+    const Scaling& s = model.scaling();
+    const double altitude_m = s.AltitudeFromRadius(ValueOf(r));
+    const DensitySample ds = model.config().atmosphere->Evaluate(altitude_m);
+    const double mult = env.DensityMultiplier(altitude_m);
+    // d(altitude_m)/dr = R0. The profile multiplier's own slope is not
+    // differentiated: only the plant uses dispersed environments.
+    const T rho = Chain(ds.density_kg_m3 * mult, ds.density_gradient_kg_m4 * mult * s.length_m(), r);
+    const AeroCoefficients c = model.config().vehicle.aero.Evaluate(s.SpeedToSi(ValueOf(v)));
+    const T cl = Chain(c.lift * env.lift_multiplier,
+                       c.lift_speed_gradient * env.lift_multiplier * s.speed_m_s(), v);
+    const T cd = Chain(c.drag * env.drag_multiplier,
+                       c.drag_speed_gradient * env.drag_multiplier * s.speed_m_s(), v);
+    const T q = lift_drag_factor * rho * v * v;
+    lift = q * cl;
+    drag = q * cd;
+  }
+};
+
+// Eqs. 5.1-5.6 without rotation terms, for any scalar type.
+template <typename T>
+void DriftTerms(const T& r, const T& phi, const T& v, const T& gamma, const T& psi, const T& sigma,
+                const T& lift, const T& drag, T out[6]) {
+  using std::cos;
+  using std::sin;
+  using std::tan;
+  const T cg = cos(gamma), sg = sin(gamma);
+  const T cpsi = cos(psi), spsi = sin(psi);
+  out[kR] = v * sg;
+  out[kTheta] = v * cg * spsi / (r * cos(phi));
+  out[kPhi] = v * cg * cpsi / r;
+  out[kV] = -drag - sg / (r * r);
+  out[kGamma] = lift * cos(sigma) / v + (v * v - 1.0 / r) * cg / (v * r);
+  out[kPsi] = lift * sin(sigma) / (v * cg) + v * cg * spsi * tan(phi) / r;
+}
+
+// The Coriolis and centripetal terms of Eqs. 5.4-5.6.
+template <typename T>
+void RotationTermsT(double omega, const T& r, const T& phi, const T& v, const T& gamma, const T& psi,
+                    T out[6]) {
+  using std::cos;
+  using std::sin;
+  using std::tan;
+  const T cg = cos(gamma), sg = sin(gamma);
+  const T cpsi = cos(psi), spsi = sin(psi);
+  const T cphi = cos(phi), sphi = sin(phi);
+  const double w2 = omega * omega;
+  out[kR] = T(0.0);
+  out[kTheta] = T(0.0);
+  out[kPhi] = T(0.0);
+  out[kV] = w2 * r * cphi * (sg * cphi - cg * sphi * cpsi);
+  out[kGamma] = 2.0 * omega * cphi * spsi + w2 * r * cphi * (cg * cphi + sg * sphi * cpsi) / v;
+  out[kPsi] = -2.0 * omega * (tan(gamma) * cpsi * cphi - sphi) + w2 * r * sphi * cphi * spsi / (v * cg);
+}
+
+}  // namespace
+
+EntryModel::EntryModel(EntryModelConfig config)
+    : config_(std::move(config)),
+      scaling_(config_.planet),
+      lift_drag_factor_(config_.planet.radius_m * config_.vehicle.reference_area_m2 /
+                        (2.0 * config_.vehicle.mass_kg)) {
+  if (!config_.atmosphere) throw ApiError("EntryModel: an atmosphere model is required");
+  if (!(config_.vehicle.mass_kg > 0.0)) throw ApiError("EntryModel: mass_kg must be positive");
+  if (!(config_.vehicle.reference_area_m2 > 0.0)) {
+    throw ApiError("EntryModel: reference_area_m2 must be positive");
+  }
+  if (!(config_.heat_rate_coefficient > 0.0)) {
+    throw ApiError("EntryModel: heat_rate_coefficient must be positive");
+  }
+}
+
+AeroAccelerations EntryModel::Aero(double radius, double speed,
+                                   const EnvironmentDispersion& env) const {
+  AeroAccelerations a;
+  Forces::Evaluate(*this, lift_drag_factor_, radius, speed, env, a.lift_g, a.drag_g);
+  return a;
+}
+
+Vector6 EntryModel::PlantDerivatives(const Vector6& x, double bank_rad,
+                                     const EnvironmentDispersion& env) const {
+  double lift = 0.0, drag = 0.0;
+  Forces::Evaluate(*this, lift_drag_factor_, x[kR], x[kV], env, lift, drag);
+  double drift[6], rot[6];
+  DriftTerms(x[kR], x[kPhi], x[kV], x[kGamma], x[kPsi], bank_rad, lift, drag, drift);
+  RotationTermsT(scaling_.rotation_rate(), x[kR], x[kPhi], x[kV], x[kGamma], x[kPsi], rot);
+  Vector6 out;
+  for (int i = 0; i < 6; ++i) out[i] = drift[i] + rot[i];
+  return out;
+}
+
+Vector7 EntryModel::Drift(const Vector7& x) const {
+  double lift = 0.0, drag = 0.0;
+  Forces::Evaluate(*this, lift_drag_factor_, x[kR], x[kV], Nominal(), lift, drag);
+  double drift[6];
+  DriftTerms(x[kR], x[kPhi], x[kV], x[kGamma], x[kPsi], x[kSigma], lift, drag, drift);
+  Vector7 out;
+  for (int i = 0; i < 6; ++i) out[i] = drift[i];
+  out[kSigma] = 0.0;
+  return out;
+}
+
+Vector7 EntryModel::RotationTerms(const Vector7& x) const {
+  double rot[6];
+  RotationTermsT(scaling_.rotation_rate(), x[kR], x[kPhi], x[kV], x[kGamma], x[kPsi], rot);
+  Vector7 out;
+  for (int i = 0; i < 6; ++i) out[i] = rot[i];
+  out[kSigma] = 0.0;
+  return out;
+}
+
+Matrix7 EntryModel::Jacobian(const Vector7& x, bool include_rotation) const {
+  AD ax[7];
+  for (int i = 0; i < 7; ++i) ax[i] = AD(x[i], 7, i);
+  AD lift, drag;
+  Forces::Evaluate(*this, lift_drag_factor_, ax[kR], ax[kV], Nominal(), lift, drag);
+  AD drift[6];
+  DriftTerms(ax[kR], ax[kPhi], ax[kV], ax[kGamma], ax[kPsi], ax[kSigma], lift, drag, drift);
+  Matrix7 jac = Matrix7::Zero();
+  for (int i = 0; i < 6; ++i) jac.row(i) = drift[i].derivatives().transpose();
+  if (include_rotation) {
+    AD rot[6];
+    RotationTermsT(scaling_.rotation_rate(), ax[kR], ax[kPhi], ax[kV], ax[kGamma], ax[kPsi], rot);
+    for (int i = 0; i < 6; ++i) {
+      if (rot[i].derivatives().size() == 7) jac.row(i) += rot[i].derivatives().transpose();
+    }
+  }
+  return jac;
+}
+
+PathValues EntryModel::Path(const Vector7& x, const EnvironmentDispersion& env) const {
+  const Scaling& s = scaling_;
+  const double altitude_m = s.AltitudeFromRadius(x[kR]);
+  const DensitySample ds = config_.atmosphere->Evaluate(altitude_m);
+  const double mult = env.DensityMultiplier(altitude_m);
+  const double rho = ds.density_kg_m3 * mult;
+  const double drho_dr = ds.density_gradient_kg_m4 * mult * s.length_m();
+  const double v = s.SpeedToSi(x[kV]);
+  const double dv_dV = s.speed_m_s();
+  PathValues p;
+  // Heat rate.
+  const double kq = config_.heat_rate_coefficient;
+  const double ne = config_.heat_rate_speed_exponent;
+  const double sqrt_rho = std::sqrt(rho);
+  const double vpow = std::pow(v, ne);
+  p.heat_rate_W_m2 = kq * sqrt_rho * vpow;
+  p.heat_rate_gradient[kR] = kq * 0.5 / sqrt_rho * drho_dr * vpow;
+  p.heat_rate_gradient[kV] = kq * sqrt_rho * ne * vpow / v * dv_dV;
+  // Dynamic pressure.
+  p.dynamic_pressure_Pa = 0.5 * rho * v * v;
+  p.dynamic_pressure_gradient[kR] = 0.5 * drho_dr * v * v;
+  p.dynamic_pressure_gradient[kV] = rho * v * dv_dV;
+  // Normal load sqrt(L^2 + D^2) in g.
+  const AeroCoefficients c = config_.vehicle.aero.Evaluate(v);
+  const double cl = c.lift * env.lift_multiplier, cd = c.drag * env.drag_multiplier;
+  const double dcl = c.lift_speed_gradient * env.lift_multiplier;
+  const double dcd = c.drag_speed_gradient * env.drag_multiplier;
+  const double cr = std::sqrt(cl * cl + cd * cd);
+  const double k = config_.vehicle.reference_area_m2 / (config_.vehicle.mass_kg * s.acceleration_m_s2());
+  p.normal_load_g = k * p.dynamic_pressure_Pa * cr;
+  p.normal_load_gradient[kR] = k * p.dynamic_pressure_gradient[kR] * cr;
+  p.normal_load_gradient[kV] = k * (p.dynamic_pressure_gradient[kV] * cr +
+                                    p.dynamic_pressure_Pa * (cl * dcl + cd * dcd) / cr * dv_dV);
+  return p;
+}
+
+}  // namespace corridor::models

@@ -1,0 +1,28 @@
+#pragma once
+// The true environment a dispersed trial flies in, as multipliers on the
+// nominal models. Guidance never sees it: it plans with nominal models.
+
+#include <vector>
+
+namespace corridor::models {
+
+struct EnvironmentDispersion {
+  // Density multiplier profile on geometric altitude: piecewise linear between
+  // the grid points, held constant beyond the ends. Both empty means 1. The
+  // grid must be strictly increasing and the two vectors of equal length.
+  std::vector<double> density_profile_altitude_m;
+  std::vector<double> density_profile_multiplier;
+  // Constant density multiplier applied on top of the profile (a bias of +5 %
+  // is 1.05).
+  double density_multiplier = 1.0;
+  double lift_multiplier = 1.0;  // on CL
+  double drag_multiplier = 1.0;  // on CD
+
+  // Throws ApiError when the profile is malformed or a multiplier is not positive.
+  void Validate() const;
+  // Total density multiplier at `altitude_m` (profile times constant bias).
+  double DensityMultiplier(double altitude_m) const;
+  bool IsNominal() const;
+};
+
+}  // namespace corridor::models
