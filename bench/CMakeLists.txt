@@ -2,3 +2,5 @@
 corridor_add_bench_dir(bench_core_models bench/core/models corridor_models)
 corridor_add_bench_dir(bench_core_plant bench/core/plant corridor_plant)
 corridor_add_bench_dir(bench_core_solver bench/core/solver corridor_solver)
+corridor_add_bench_dir(bench_reports bench/reports corridor_reports)
+corridor_add_bench_dir(bench_dispersions bench/dispersions corridor_dispersions)
