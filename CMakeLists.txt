@@ -39,10 +39,14 @@ corridor_add_library(corridor_mission core/mission PUBLIC_DEPS corridor_models c
 corridor_add_library(corridor_solver core/solver
   PUBLIC_DEPS corridor_common PRIVATE_DEPS Corridor::SuiteSparse)
 corridor_add_library(corridor_h5 core/h5 PUBLIC_DEPS corridor_common PRIVATE_DEPS Corridor::HDF5)
+corridor_add_library(corridor_io core/io PUBLIC_DEPS corridor_plant corridor_h5)
+corridor_add_library(corridor_scp core/scp PUBLIC_DEPS corridor_mission corridor_solver)
+corridor_add_library(corridor_guidance core/guidance PUBLIC_DEPS corridor_scp)
 
 add_library(corridor_core INTERFACE)
 target_link_libraries(corridor_core INTERFACE
-  corridor_common corridor_models corridor_plant corridor_mission corridor_solver corridor_h5)
+  corridor_common corridor_models corridor_plant corridor_mission corridor_solver corridor_h5
+  corridor_scp corridor_guidance corridor_io)
 
 corridor_add_library(corridor_dispersions dispersions PUBLIC_DEPS corridor_common Corridor::BoostMath)
 corridor_add_library(corridor_montecarlo montecarlo

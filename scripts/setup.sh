@@ -9,6 +9,10 @@ packages=(
   libeigen3-dev libsuitesparse-dev libsundials-dev libtbb-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libboost-math-dev
+  # reports: gnuplot draws the report plots as SVG; chromium renders the HTML in its test
+  gnuplot-nox chromium
+  # scripts/reports/*.py (reference data, the optional h5py cross-check of report numbers)
+  python3-numpy python3-scipy python3-h5py
 )
 
 if [ "$(id -u)" -ne 0 ]; then

@@ -1,0 +1,46 @@
+#pragma once
+// Output files that are never left half-written.
+//
+// OutputFile checks the destination up front (its directory exists and is
+// writable) so that bad paths fail before any work, hands out a temporary
+// path beside the destination, and renames it into place on Commit(). If
+// Commit() is never reached (an error, an exception), the temporary file is
+// removed and the destination is untouched.
+
+#include <string>
+
+#include "core/mission/mission.h"
+#include "core/plant/trajectory.h"
+
+namespace corridor::cli {
+
+class OutputFile {
+ public:
+  // An empty `path` disables output. Throws InputError (field --out) when the
+  // directory does not exist or is not writable, or the path is a directory.
+  explicit OutputFile(std::string path);
+  ~OutputFile();
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  bool enabled() const { return !path_.empty(); }
+  const std::string& path() const { return path_; }
+  const std::string& temporary_path() const { return temporary_; }
+  // Atomically moves the temporary file to the destination.
+  void Commit();
+
+ private:
+  std::string path_;
+  std::string temporary_;
+  bool committed_ = false;
+};
+
+// Writes an HDF5 file holding `trajectory` as the contract's /trajectory group,
+// with the mission text and guidance mode as root attributes.
+// The current UTC time in ISO 8601 ("2026-12-12T05:40:00Z").
+std::string UtcNow();
+
+void WriteFlightFile(const std::string& path, const mission::Mission& mission,
+                     const std::string& guidance, const plant::Trajectory& trajectory);
+
+}  // namespace corridor::cli

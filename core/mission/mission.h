@@ -1,0 +1,73 @@
+#pragma once
+// A mission file: the vehicle, planet and atmosphere, the entry state, the
+// target, the flight time, the limits and the plant's integration settings.
+// See README.md ("Mission files") for the schema; configs/missions/ holds the
+// shipped examples.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/common/config_node.h"
+#include "core/models/entry_dynamics.h"
+#include "core/plant/plant.h"
+
+namespace corridor::mission {
+
+// Terminal conditions. The final speed is free unless set.
+struct Target {
+  double altitude_m = 25000.0;
+  double longitude_deg = 12.0;
+  double latitude_deg = 70.0;
+  double flight_path_deg = -10.0;
+  double heading_deg = 90.0;
+};
+
+struct Limits {
+  double heat_rate_W_m2 = 1.52e6;
+  double dynamic_pressure_Pa = 18000.0;
+  double normal_load_g = 2.5;
+  double bank_max_deg = 80.0;
+  double bank_rate_max_deg_s = 10.0;
+  std::optional<double> bank_acceleration_max_deg_s2;
+};
+
+struct Mission {
+  std::string name;
+  std::string source;  // the file it was read from
+  std::string text;    // the file's text, stored with results for provenance
+  models::EntryModelConfig model;
+  plant::FlightState entry;
+  Target target;
+  double flight_time_s = 1600.0;
+  Limits limits;
+  plant::PlantOptions plant;
+};
+
+// Reads and validates a mission file. Throws InputError naming the file, the
+// line and the field for unknown keys, missing fields, wrong types and
+// out-of-range values.
+Mission LoadMission(const std::string& path);
+Mission ParseMission(const ConfigNode& root, const std::string& text);
+
+// Great-circle distance (m) on the reference sphere between two points given
+// by longitude and latitude in degrees.
+double GreatCircleDistance_m(double radius_m, double lon1_deg, double lat1_deg, double lon2_deg,
+                             double lat2_deg);
+
+// Summary of one flown trajectory against the mission: the final state, the
+// peaks and heat load, the miss distance and the margins (1 - peak/limit;
+// negative means violated) of the three path constraints.
+struct FlightReport {
+  plant::FlightSummary flight;
+  double miss_distance_m = 0.0;          // ground distance from the target
+  double altitude_error_m = 0.0;         // final minus target
+  double flight_path_error_deg = 0.0;
+  double heading_error_deg = 0.0;        // wrapped to (-180, 180]
+  double margin_heat_rate = 0.0;
+  double margin_dynamic_pressure = 0.0;
+  double margin_normal_load = 0.0;
+};
+FlightReport Evaluate(const Mission& mission, const plant::FlightSummary& flight);
+
+}  // namespace corridor::mission
