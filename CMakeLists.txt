@@ -51,7 +51,13 @@ target_link_libraries(corridor_core INTERFACE
 corridor_add_library(corridor_dispersions dispersions PUBLIC_DEPS corridor_common Corridor::BoostMath)
 corridor_add_library(corridor_montecarlo montecarlo
   PUBLIC_DEPS corridor_core corridor_dispersions PRIVATE_DEPS TBB::tbb)
-corridor_add_library(corridor_reports reports PUBLIC_DEPS corridor_common corridor_h5 Corridor::BoostMath)
+if(CORRIDOR_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  target_link_libraries(corridor_montecarlo PRIVATE MPI::MPI_C)
+  target_compile_definitions(corridor_montecarlo PRIVATE CORRIDOR_WITH_MPI=1)
+endif()
+corridor_add_library(corridor_reports reports
+  PUBLIC_DEPS corridor_common corridor_h5 Corridor::BoostMath nlohmann_json::nlohmann_json)
 
 # ---------------------------------------------------------------------------
 # The single executable.

@@ -18,8 +18,12 @@ int Main(int argc, char** argv) {
   app.fallthrough(false);
 
   Action action;
+  RegisterOptimize(app, action);
   RegisterSimulate(app, action);
-  // RegisterSocp(app, action);  (added by the solver work)
+  RegisterSocp(app, action);
+  RegisterReport(app, action);
+  RegisterCheck(app, action);
+  RegisterCompare(app, action);
 
   try {
     app.parse(argc, argv);

@@ -22,7 +22,11 @@ using Action = std::function<int()>;
 // Each Register* adds one subcommand to `app` and stores its action in `action`
 // (called only when that subcommand was chosen).
 void RegisterSimulate(CLI::App& app, Action& action);
+void RegisterOptimize(CLI::App& app, Action& action);
 void RegisterSocp(CLI::App& app, Action& action);
+void RegisterReport(CLI::App& app, Action& action);
+void RegisterCheck(CLI::App& app, Action& action);
+void RegisterCompare(CLI::App& app, Action& action);
 
 int Main(int argc, char** argv);
 

@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libeigen3-dev libsuitesparse-dev libsundials-dev libtbb-dev libhdf5-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libopenmpi-dev openmpi-bin
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libboost-math-dev
   # reports: gnuplot draws the report plots as SVG; chromium renders the HTML in its test
   gnuplot-nox chromium

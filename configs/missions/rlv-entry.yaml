@@ -63,3 +63,9 @@ plant:
   output_step_s: 1.0
   altitude_floor_m: 0.0         # open-loop flights stop at the ground
   actuator_time_constant_s: 0.5 # bank actuator: rate-limited first-order lag with feed-forward
+
+optimizer:                      # trajectory optimization (corridor optimize); see README "SCP"
+  objective: min-final-speed    # min-final-speed | max-final-speed | min-heat-load
+  algorithm: basic              # basic | line-search | trust-region
+  nodes: 200                    # N intervals (N + 1 nodes), 8 s steps
+  max_iterations: 30

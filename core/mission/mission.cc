@@ -123,7 +123,8 @@ plant::PlantOptions ParsePlant(const ConfigNode& node, const Limits& limits) {
 
 Mission ParseMission(const ConfigNode& root, const std::string& text) {
   root.ExpectOnly({"name", "description", "planet", "vehicle", "atmosphere",
-                   "heat_rate_coefficient", "entry", "target", "flight_time_s", "limits", "plant"});
+                   "heat_rate_coefficient", "entry", "target", "flight_time_s", "limits", "plant",
+                   "optimizer", "guidance"});
   Mission m;
   m.source = root.source();
   m.text = text;
@@ -138,6 +139,10 @@ Mission ParseMission(const ConfigNode& root, const std::string& text) {
   m.limits = ParseLimits(root.Child("limits"));
   m.plant = root.Has("plant") ? ParsePlant(root.Child("plant"), m.limits)
                               : ParsePlant(ConfigNode(YAML::Node(YAML::NodeType::Map), m.source, "plant"), m.limits);
+  m.optimizer = root.OptionalChild("optimizer");
+  m.guidance = root.OptionalChild("guidance");
+  if (m.optimizer) m.optimizer->ExpectMap();
+  if (m.guidance) m.guidance->ExpectMap();
   if (m.target.altitude_m >= m.entry.altitude_m) {
     root.Child("target").FailAt("altitude_m", "the target altitude must be below the entry altitude");
   }

@@ -42,6 +42,10 @@ struct Mission {
   double flight_time_s = 1600.0;
   Limits limits;
   plant::PlantOptions plant;
+  // Component settings validated by their own parsers when used: the
+  // trajectory optimizer (scp::ParseScpSettings) and guidance.
+  std::optional<ConfigNode> optimizer;
+  std::optional<ConfigNode> guidance;
 };
 
 // Reads and validates a mission file. Throws InputError naming the file, the

@@ -1,0 +1,163 @@
+// corridor optimize: entry trajectory optimization by sequential convex
+// programming, verified by flying the optimal bank history through the plant.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "cli/commands.h"
+#include "cli/flight_json.h"
+#include "cli/output.h"
+#include "core/common/error.h"
+#include "core/h5/h5.h"
+#include "core/io/trajectory_io.h"
+#include "core/scp/scp.h"
+#include "core/scp/verification.h"
+#include "corridor/version.h"
+
+namespace corridor::cli {
+namespace {
+
+struct OptimizeArgs {
+  std::string mission_path;
+  std::string objective;
+  std::string algorithm;
+  std::optional<int> nodes;
+  std::string out_path;
+  std::string export_dir;
+  bool json = false;
+};
+
+nlohmann::json StateJson(const plant::FlightState& f) {
+  return {{"time_s", f.time_s},           {"altitude_m", f.altitude_m},
+          {"longitude_deg", f.longitude_deg}, {"latitude_deg", f.latitude_deg},
+          {"speed_m_s", f.speed_m_s},     {"flight_path_deg", f.flight_path_deg},
+          {"heading_deg", f.heading_deg}, {"bank_deg", f.bank_deg}};
+}
+
+int RunOptimize(const OptimizeArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  const mission::Mission m = mission::LoadMission(args.mission_path);
+  scp::ScpSettings settings = m.optimizer ? scp::ParseScpSettings(*m.optimizer) : scp::ScpSettings{};
+  if (!args.objective.empty()) {
+    settings.objective = scp::ParseObjective(args.objective, "command line", "--objective");
+  }
+  if (!args.algorithm.empty()) {
+    settings.algorithm = scp::ParseAlgorithm(args.algorithm, "command line", "--algorithm");
+  }
+  if (args.nodes) {
+    if (*args.nodes < 4 || *args.nodes > 5000) {
+      throw InputError("command line", 0, "--nodes", "expected an integer in [4, 5000]");
+    }
+    settings.intervals = *args.nodes;
+  }
+  settings.export_directory = args.export_dir;
+  OutputFile out(args.out_path);
+  const models::EntryModel model(m.model);
+  const scp::ScpProblem problem = scp::ProblemFromMission(m, model.scaling());
+  const scp::ScpResult result = scp::Optimize(model, problem, settings);
+  const scp::Verification v = scp::Verify(m, model, result);
+  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (out.enabled()) {
+    h5::File file = h5::File::Create(out.temporary_path());
+    file.SetAttribute("corridor_version", kVersion);
+    file.SetAttribute("created_utc", UtcNow());
+    file.SetAttribute("mission_yaml", m.text);
+    file.SetAttribute("objective", scp::ToString(settings.objective));
+    file.SetAttribute("algorithm", scp::ToString(settings.algorithm));
+    file.SetAttribute("status", scp::ToString(result.status));
+    io::WriteTrajectory(file, "/trajectory", scp::ToTrajectory(model, result.trajectory));
+    file.OpenGroup("/trajectory").SetAttribute("source", "optimizer (transcription nodes)");
+    io::WriteTrajectory(file, "/propagated", v.propagated_trajectory);
+    file.OpenGroup("/propagated").SetAttribute("source", "CVODE plant flying the optimal bank history");
+    file.Close();
+    out.Commit();
+  }
+
+  nlohmann::json j = FlightJson(m, v.propagated);
+  j["converged"] = result.converged();
+  j["iterations"] = result.iterations;
+  j["status"] = scp::ToString(result.status);
+  if (!result.message.empty()) j["message"] = result.message;
+  j["algorithm"] = scp::ToString(settings.algorithm);
+  j["nodes"] = settings.intervals;
+  j["objective"] = {{"name", scp::ToString(settings.objective)},
+                    {"value", result.objective_value},
+                    {"unit", settings.objective == scp::Objective::kMinHeatLoad ? "J/m^2" : "m/s"},
+                    {"heat_load_seed_units", result.heat_load_seed_units}};
+  j["flight_status"] = plant::ToString(v.propagated.flight.termination);
+  j["optimizer"] = {{"final", StateJson(v.optimized.flight.final_state)},
+                    {"peaks",
+                     {{"heat_rate_W_m2", v.optimized.flight.heat_rate_W_m2.value},
+                      {"dynamic_pressure_Pa", v.optimized.flight.dynamic_pressure_Pa.value},
+                      {"normal_load_g", v.optimized.flight.normal_load_g.value}}},
+                    {"heat_load_J_m2", v.optimized.flight.heat_load_J_m2},
+                    {"miss_distance_m", v.optimized.miss_distance_m}};
+  nlohmann::json history = nlohmann::json::array();
+  for (const scp::IterationRecord& h : result.history) {
+    history.push_back({{"iteration", h.iteration},
+                       {"objective", h.objective},
+                       {"merit", h.merit},
+                       {"step_length", h.step_length},
+                       {"trust_radius_scale", h.trust_radius_scale},
+                       {"accepted", h.accepted},
+                       {"max_change",
+                        {{"altitude_m", h.max_change[0]},
+                         {"longitude_deg", h.max_change[1]},
+                         {"latitude_deg", h.max_change[2]},
+                         {"speed_m_s", h.max_change[3]},
+                         {"flight_path_deg", h.max_change[4]},
+                         {"heading_deg", h.max_change[5]},
+                         {"bank_deg", h.max_change[6]}}},
+                       {"defect_max", h.defect_norm},
+                       {"solver_status", h.solver_status},
+                       {"solver_iterations", h.solver_iterations},
+                       {"solver_time_s", h.solver_time_s}});
+  }
+  j["history"] = history;
+  j["timing"] = {{"total_s", total_s},
+                 {"optimization_s", result.total_time_s},
+                 {"solver_s", result.solver_time_s},
+                 {"socp_solves", result.socp_solves}};
+  if (args.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format("optimization     {} ({}, {} intervals) after {} iterations, {:.2f} s\n",
+                             scp::ToString(result.status), scp::ToString(settings.algorithm),
+                             settings.intervals, result.iterations, result.total_time_s);
+    if (!result.message.empty()) std::cout << "                 " << result.message << "\n";
+    std::cout << fmt::format("objective        {} = {:.6g} {}\n", scp::ToString(settings.objective),
+                             result.objective_value,
+                             settings.objective == scp::Objective::kMinHeatLoad ? "J/m^2" : "m/s");
+    std::cout << fmt::format("optimizer final  h {:.1f} m, V {:.2f} m/s\n",
+                             v.optimized.flight.final_state.altitude_m,
+                             v.optimized.flight.final_state.speed_m_s);
+    std::cout << "--- the optimal bank history flown through the CVODE plant ---\n";
+    std::cout << FlightText(m, v.propagated);
+  }
+  if (result.status == scp::ScpStatus::kSolverFailure) return kExitRuntimeFailure;
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterOptimize(CLI::App& app, Action& action) {
+  auto args = std::make_shared<OptimizeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "optimize", "Optimize an entry trajectory by sequential convex programming and verify it");
+  cmd->add_option("mission", args->mission_path, "Mission file (YAML)")->required();
+  cmd->add_option("--objective", args->objective, "min-final-speed | max-final-speed | min-heat-load")
+      ->check(CLI::IsMember({"min-final-speed", "max-final-speed", "min-heat-load"}));
+  cmd->add_option("--algorithm", args->algorithm, "basic | line-search | trust-region")
+      ->check(CLI::IsMember({"basic", "line-search", "trust-region"}));
+  cmd->add_option("--nodes", args->nodes, "Number of transcription intervals N (default 200)");
+  cmd->add_option("--out", args->out_path, "Write /trajectory (optimized) and /propagated to HDF5");
+  cmd->add_option("--export-socp", args->export_dir, "Write every SOCP subproblem as CBF here");
+  cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
+  cmd->callback([args, &action]() { action = [args]() { return RunOptimize(*args); }; });
+}
+
+}  // namespace corridor::cli

@@ -1,0 +1,868 @@
+#include "core/scp/scp.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "core/common/error.h"
+#include "core/plant/plant.h"
+#include "core/solver/cbf.h"
+
+namespace corridor::scp {
+
+using models::kDegToRad;
+using models::kRadToDeg;
+using models::Matrix7;
+using models::Vector7;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// Scale of the heat-load objective inside the SOCP: thousands of seed units,
+// so that the objective is O(1) like the dimensionless speed objectives.
+constexpr double kHeatObjectiveScale = 1e-3;
+
+// User-unit vector (m, deg, ..., m/s, ...) to dimensionless per-state values.
+Vector7 ToScaledPerState(const StateVectorSi& si, const models::Scaling& s) {
+  Vector7 v;
+  v << si[0] / s.length_m(), si[1] * kDegToRad, si[2] * kDegToRad, si[3] / s.speed_m_s(),
+      si[4] * kDegToRad, si[5] * kDegToRad, si[6] * kDegToRad;
+  return v;
+}
+
+StateVectorSi ToSiPerState(const Vector7& v, const models::Scaling& s) {
+  return {v[0] * s.length_m(), v[1] * kRadToDeg, v[2] * kRadToDeg, v[3] * s.speed_m_s(),
+          v[4] * kRadToDeg, v[5] * kRadToDeg, v[6] * kRadToDeg};
+}
+
+// A candidate solution of the transcription: states, controls and the
+// algorithm's extra variables (slacks or virtual controls).
+struct Iterate {
+  std::vector<Vector7> x;
+  std::vector<double> u;
+  std::vector<double> slack;       // line search: s_i
+  std::vector<Vector7> nu;         // trust region: virtual controls
+  std::vector<double> eta;         // trust region: ||nu_i|| bounds
+
+  Iterate Axpy(double alpha, const Iterate& to) const {  // this + alpha (to - this)
+    Iterate r = *this;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      r.x[i] += alpha * (to.x[i] - x[i]);
+      r.u[i] += alpha * (to.u[i] - u[i]);
+      if (!slack.empty()) r.slack[i] += alpha * (to.slack[i] - slack[i]);
+      if (!nu.empty()) {
+        r.nu[i] += alpha * (to.nu[i] - nu[i]);
+        r.eta[i] += alpha * (to.eta[i] - eta[i]);
+      }
+    }
+    return r;
+  }
+};
+
+// Builds the SOCP subproblem about a reference and evaluates merit functions.
+class Transcription {
+ public:
+  Transcription(const models::EntryModel& model, const ScpProblem& problem,
+                const ScpSettings& settings)
+      : model_(model), problem_(problem), settings_(settings), s_(model.scaling()) {
+    n_ = settings.intervals;
+    nodes_ = n_ + 1;
+    dt_ = s_.TimeToScaled(problem.final_time_s - problem.initial_time_s) / n_;
+    base_ = 8 * nodes_;
+    extras_ = 0;
+    if (settings.algorithm == Algorithm::kLineSearch) extras_ = nodes_ + 1;
+    if (settings.algorithm == Algorithm::kTrustRegion) extras_ = 8 * nodes_ + 1;
+    proximal_ = settings.algorithm == Algorithm::kBasic && settings.proximal_weight > 0.0;
+    // + t_u (the epigraph of ||u||_2), + p_i (proximal epigraphs) when used.
+    num_vars_ = base_ + extras_ + 1 + (proximal_ ? nodes_ : 0);
+    target_[0] = s_.RadiusFromAltitude(problem.target.altitude_m);
+    target_[1] = problem.target.longitude_deg * kDegToRad;
+    target_[2] = problem.target.latitude_deg * kDegToRad;
+    target_[3] = problem.target.flight_path_deg * kDegToRad;
+    target_[4] = problem.target.heading_deg * kDegToRad;
+    limits_[0] = problem.limits.heat_rate_W_m2;
+    limits_[1] = problem.limits.dynamic_pressure_Pa;
+    limits_[2] = problem.limits.normal_load_g;
+    reach_ = ToScaledPerState(settings.algorithm == Algorithm::kTrustRegion
+                                  ? settings.initial_trust_region
+                                  : settings.trust_region,
+                              s_);
+  }
+
+  int nodes() const { return nodes_; }
+  double dt() const { return dt_; }
+  // Whether the last Build() imposed the exact terminal conditions.
+  bool terminal_exact() const { return terminal_exact_; }
+
+  int X(int i, int j) const { return 7 * i + j; }
+  int U(int i) const { return 7 * nodes_ + i; }
+  int S(int i) const { return base_ + i; }
+  int TS() const { return base_ + nodes_; }
+  int NU(int i, int j) const { return base_ + 7 * i + j; }
+  int ETA(int i) const { return base_ + 7 * nodes_ + i; }
+  int TETA() const { return base_ + 8 * nodes_; }
+  int TU() const { return base_ + extras_; }
+  int P(int i) const { return base_ + extras_ + 1 + i; }
+
+  // The subproblem linearized about `ref`, with trust region `delta`
+  // (dimensionless, per state) for the basic and trust-region algorithms.
+  socp::Problem Build(const Iterate& ref, const Vector7& delta) {
+    const models::EnvironmentDispersion nominal;
+    std::vector<Eigen::Triplet<double, int>> a, g;
+    std::vector<double> b, h;
+    a.reserve(static_cast<std::size_t>(nodes_ * 120));
+    g.reserve(static_cast<std::size_t>(nodes_ * 60));
+    int arow = 0;
+    auto eq = [&](int col, double v) { a.emplace_back(arow, col, v); };
+    // Initial state (7) and terminal conditions (5).
+    for (int j = 0; j < 7; ++j) {
+      eq(X(0, j), 1.0);
+      b.push_back(problem_.initial_state[j]);
+      ++arow;
+    }
+    const int terminal_states[5] = {models::kR, models::kTheta, models::kPhi, models::kGamma,
+                                    models::kPsi};
+    // While the reference is farther from a terminal condition than 90 % of
+    // the trust region, the condition is moved to the edge of that reach
+    // (terminal continuation), so the subproblem stays feasible; once within
+    // reach the exact condition applies.
+    terminal_exact_ = true;
+    for (int t = 0; t < 5; ++t) {
+      const int j = terminal_states[t];
+      const double reach = 0.3 * (settings_.algorithm == Algorithm::kLineSearch ? reach_[j] : delta[j]);
+      const double from = ref.x.back()[j];
+      const double goal = std::clamp(target_[t], from - reach, from + reach);
+      if (goal != target_[t]) terminal_exact_ = false;
+      eq(X(n_, j), 1.0);
+      b.push_back(goal);
+      ++arow;
+    }
+    // Linearization data at every node.
+    jac_.resize(static_cast<std::size_t>(nodes_));
+    rhs_.resize(static_cast<std::size_t>(nodes_));
+    path_.resize(static_cast<std::size_t>(nodes_));
+    for (int i = 0; i < nodes_; ++i) {
+      const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
+      jac_[static_cast<std::size_t>(i)] = model_.Jacobian(xk, false);
+      // f(x^k) - A x^k + f_Omega(x^k): the affine part of the linearization.
+      rhs_[static_cast<std::size_t>(i)] =
+          model_.Drift(xk) - jac_[static_cast<std::size_t>(i)] * xk + model_.RotationTerms(xk);
+      path_[static_cast<std::size_t>(i)] = model_.Path(xk, nominal);
+    }
+    // Trapezoidal dynamics (5.49), optionally with virtual controls (5.78).
+    const bool virtual_control = settings_.algorithm == Algorithm::kTrustRegion;
+    for (int i = 0; i < n_; ++i) {
+      const Matrix7& a0 = jac_[static_cast<std::size_t>(i)];
+      const Matrix7& a1 = jac_[static_cast<std::size_t>(i + 1)];
+      const Vector7 c = 0.5 * dt_ * (rhs_[static_cast<std::size_t>(i)] + rhs_[static_cast<std::size_t>(i + 1)]);
+      for (int j = 0; j < 7; ++j) {
+        for (int l = 0; l < 7; ++l) {
+          eq(X(i, l), -(j == l ? 1.0 : 0.0) - 0.5 * dt_ * a0(j, l));
+          eq(X(i + 1, l), (j == l ? 1.0 : 0.0) - 0.5 * dt_ * a1(j, l));
+        }
+        if (j == models::kSigma) {
+          eq(U(i), -0.5 * dt_);
+          eq(U(i + 1), -0.5 * dt_);
+        }
+        if (virtual_control) {
+          eq(NU(i, j), -0.5 * dt_);
+          eq(NU(i + 1, j), -0.5 * dt_);
+        }
+        b.push_back(c[j]);
+        ++arow;
+      }
+    }
+    // Orthant rows: G y <= h.
+    int grow = 0;
+    auto le = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
+      for (const auto& [col, v] : terms) g.emplace_back(grow, col, v);
+      h.push_back(rhs);
+      ++grow;
+    };
+    const double sigma_max = problem_.limits.bank_max_deg * kDegToRad;
+    const double rate_max = problem_.limits.bank_rate_max_deg_s * kDegToRad * s_.time_s();
+    const double r_min = s_.RadiusFromAltitude(settings_.altitude_min_m);
+    const double r_max = s_.RadiusFromAltitude(settings_.altitude_max_m);
+    const double v_min = s_.SpeedToScaled(settings_.speed_min_m_s);
+    const double v_max = s_.SpeedToScaled(settings_.speed_max_m_s);
+    const double g_min = settings_.flight_path_min_deg * kDegToRad;
+    const double g_max = settings_.flight_path_max_deg * kDegToRad;
+    const bool box_trust = settings_.algorithm != Algorithm::kLineSearch;
+    for (int i = 0; i < nodes_; ++i) {
+      const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
+      const models::PathValues& p = path_[static_cast<std::size_t>(i)];
+      // Linearized path constraints (5.45), normalized by their limits.
+      const double values[3] = {p.heat_rate_W_m2, p.dynamic_pressure_Pa, p.normal_load_g};
+      const Vector7* grads[3] = {&p.heat_rate_gradient, &p.dynamic_pressure_gradient,
+                                 &p.normal_load_gradient};
+      for (int c = 0; c < 3; ++c) {
+        const double gr = (*grads[c])[models::kR] / limits_[c];
+        const double gv = (*grads[c])[models::kV] / limits_[c];
+        le({{X(i, models::kR), gr}, {X(i, models::kV), gv}},
+           1.0 - values[c] / limits_[c] + gr * xk[models::kR] + gv * xk[models::kV]);
+      }
+      le({{X(i, models::kSigma), 1.0}}, sigma_max);
+      le({{X(i, models::kSigma), -1.0}}, sigma_max);
+      le({{U(i), 1.0}}, rate_max);
+      le({{U(i), -1.0}}, rate_max);
+      // State bounds (5.43).
+      le({{X(i, models::kR), 1.0}}, r_max);
+      le({{X(i, models::kR), -1.0}}, -r_min);
+      le({{X(i, models::kV), 1.0}}, v_max);
+      le({{X(i, models::kV), -1.0}}, -v_min);
+      le({{X(i, models::kGamma), 1.0}}, g_max);
+      le({{X(i, models::kGamma), -1.0}}, -g_min);
+      if (box_trust) {  // (5.46) componentwise
+        for (int j = 0; j < 7; ++j) {
+          le({{X(i, j), 1.0}}, xk[j] + delta[j]);
+          le({{X(i, j), -1.0}}, -xk[j] + delta[j]);
+        }
+      }
+    }
+    if (problem_.limits.bank_acceleration_max_deg_s2) {
+      const double accel = *problem_.limits.bank_acceleration_max_deg_s2 * kDegToRad *
+                           s_.time_s() * s_.time_s();
+      for (int i = 0; i < n_; ++i) {
+        le({{U(i + 1), 1.0}, {U(i), -1.0}}, accel * dt_);
+        le({{U(i + 1), -1.0}, {U(i), 1.0}}, accel * dt_);
+      }
+    }
+    const int orthant = grow;
+    std::vector<int> socs;
+    // Second-order cones: v = h - G y in Q.
+    auto cone_row = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
+      for (const auto& [col, v] : terms) g.emplace_back(grow, col, -v);
+      h.push_back(rhs);
+      ++grow;
+    };
+    if (settings_.algorithm == Algorithm::kLineSearch) {
+      // ||x_i - x_i^k||^2 <= s_i  as  ||(s_i - 1, 2(x_i - x_i^k))|| <= s_i + 1.
+      for (int i = 0; i < nodes_; ++i) {
+        const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
+        cone_row({{S(i), 1.0}}, 1.0);
+        cone_row({{S(i), 1.0}}, -1.0);
+        for (int j = 0; j < 7; ++j) cone_row({{X(i, j), 2.0}}, -2.0 * xk[j]);
+        socs.push_back(9);
+      }
+      cone_row({{TS(), 1.0}}, 0.0);  // ||s||_2 <= t_s
+      for (int i = 0; i < nodes_; ++i) cone_row({{S(i), 1.0}}, 0.0);
+      socs.push_back(nodes_ + 1);
+    }
+    if (settings_.algorithm == Algorithm::kTrustRegion) {
+      for (int i = 0; i < nodes_; ++i) {  // ||nu_i|| <= eta_i
+        cone_row({{ETA(i), 1.0}}, 0.0);
+        for (int j = 0; j < 7; ++j) cone_row({{NU(i, j), 1.0}}, 0.0);
+        socs.push_back(8);
+      }
+      cone_row({{TETA(), 1.0}}, 0.0);  // ||eta||_2 <= t_eta
+      for (int i = 0; i < nodes_; ++i) cone_row({{ETA(i), 1.0}}, 0.0);
+      socs.push_back(nodes_ + 1);
+    }
+    if (proximal_) {
+      // ||(x_i - x_i^k) ./ delta||^2 <= p_i as ||(p_i - 1, 2 (x_i - x_i^k) ./ delta)|| <= p_i + 1.
+      for (int i = 0; i < nodes_; ++i) {
+        const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
+        cone_row({{P(i), 1.0}}, 1.0);
+        cone_row({{P(i), 1.0}}, -1.0);
+        for (int j = 0; j < 7; ++j) cone_row({{X(i, j), 2.0 / delta[j]}}, -2.0 * xk[j] / delta[j]);
+        socs.push_back(9);
+      }
+    }
+    // ||u||_2 <= t_u (always present so the sparsity pattern is fixed).
+    cone_row({{TU(), 1.0}}, 0.0);
+    for (int i = 0; i < nodes_; ++i) cone_row({{U(i), 1.0}}, 0.0);
+    socs.push_back(nodes_ + 1);
+    socp::Problem prob;
+    prob.c = Eigen::VectorXd::Zero(num_vars_);
+    prob.c[TU()] = settings_.control_regularization;
+    if (proximal_) {
+      for (int i = 0; i < nodes_; ++i) prob.c[P(i)] = proximal_weight_;
+    }
+    prob.objective_constant = 0.0;
+    switch (settings_.objective) {
+      case Objective::kMinFinalSpeed: prob.c[X(n_, models::kV)] = 1.0; break;
+      case Objective::kMaxFinalSpeed: prob.c[X(n_, models::kV)] = -1.0; break;
+      case Objective::kMinHeatLoad: {
+        // Trapezoid of the linearized heat rate (kW/m^2) over dimensionless time.
+        for (int i = 0; i < nodes_; ++i) {
+          const double w = (i == 0 || i == n_ ? 0.5 : 1.0) * dt_ * kHeatObjectiveScale / 1e3;
+          const models::PathValues& p = path_[static_cast<std::size_t>(i)];
+          const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
+          prob.c[X(i, models::kR)] += w * p.heat_rate_gradient[models::kR];
+          prob.c[X(i, models::kV)] += w * p.heat_rate_gradient[models::kV];
+          prob.objective_constant += w * (p.heat_rate_W_m2 - p.heat_rate_gradient[models::kR] * xk[models::kR] -
+                                          p.heat_rate_gradient[models::kV] * xk[models::kV]);
+        }
+        break;
+      }
+    }
+    if (settings_.algorithm == Algorithm::kLineSearch) prob.c[TS()] = settings_.slack_weight;
+    if (settings_.algorithm == Algorithm::kTrustRegion) prob.c[TETA()] = settings_.virtual_control_weight;
+    prob.A.resize(arow, num_vars_);
+    prob.A.setFromTriplets(a.begin(), a.end());
+    prob.b = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
+    prob.G.resize(grow, num_vars_);
+    prob.G.setFromTriplets(g.begin(), g.end());
+    prob.h = Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
+    prob.cones.nonnegative = orthant;
+    prob.cones.second_order = socs;
+    prob.A.makeCompressed();
+    prob.G.makeCompressed();
+    return prob;
+  }
+
+  Iterate Extract(const Eigen::VectorXd& y) const {
+    Iterate it;
+    it.x.resize(static_cast<std::size_t>(nodes_));
+    it.u.resize(static_cast<std::size_t>(nodes_));
+    for (int i = 0; i < nodes_; ++i) {
+      for (int j = 0; j < 7; ++j) it.x[static_cast<std::size_t>(i)][j] = y[X(i, j)];
+      it.u[static_cast<std::size_t>(i)] = y[U(i)];
+    }
+    if (settings_.algorithm == Algorithm::kLineSearch) {
+      it.slack.resize(static_cast<std::size_t>(nodes_));
+      for (int i = 0; i < nodes_; ++i) it.slack[static_cast<std::size_t>(i)] = y[S(i)];
+    }
+    if (settings_.algorithm == Algorithm::kTrustRegion) {
+      it.nu.resize(static_cast<std::size_t>(nodes_));
+      it.eta.resize(static_cast<std::size_t>(nodes_));
+      for (int i = 0; i < nodes_; ++i) {
+        for (int j = 0; j < 7; ++j) it.nu[static_cast<std::size_t>(i)][j] = y[NU(i, j)];
+        it.eta[static_cast<std::size_t>(i)] = y[ETA(i)];
+      }
+    }
+    return it;
+  }
+
+  // Completes an iterate with the extras the algorithm needs (zeros).
+  void Complete(Iterate& it) const {
+    const auto n = static_cast<std::size_t>(nodes_);
+    if (settings_.algorithm == Algorithm::kLineSearch && it.slack.empty()) it.slack.assign(n, 0.0);
+    if (settings_.algorithm == Algorithm::kTrustRegion && it.nu.empty()) {
+      it.nu.assign(n, Vector7::Zero());
+      it.eta.assign(n, 0.0);
+    }
+  }
+
+  // The nonlinear objective in the SOCP's dimensionless units (5.71, 5.84).
+  double Objective(const Iterate& z) const {
+    double j = 0.0;
+    switch (settings_.objective) {
+      case Objective::kMinFinalSpeed: j = z.x.back()[models::kV]; break;
+      case Objective::kMaxFinalSpeed: j = -z.x.back()[models::kV]; break;
+      case Objective::kMinHeatLoad: j = HeatLoadSeedUnits(z) * kHeatObjectiveScale; break;
+    }
+    if (!z.slack.empty()) j += settings_.slack_weight * Norm2(z.slack);
+    j += settings_.control_regularization * Norm2(z.u);
+    return j;
+  }
+
+  // The trust-region algorithm's model merit of a subproblem solution: the
+  // objective plus mu_1 times the l1 norm of the dynamics defects that the
+  // linear model attributes to the virtual controls, dt/2 (nu_i + nu_i+1);
+  // the linearized path constraints hold at the solution. At the reference
+  // itself (a vanishing step) it equals Merit(reference), so predicted and
+  // actual decreases agree to first order.
+  double ModelMerit(const Iterate& z) const {
+    double defects = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      defects += (0.5 * dt_ * (z.nu[k] + z.nu[k + 1])).lpNorm<1>();
+    }
+    return Objective(z) + settings_.merit_dynamics_weight * (defects + TerminalError(z));
+  }
+
+  double HeatLoadSeedUnits(const Iterate& z) const {
+    double q = 0.0;
+    for (int i = 0; i < nodes_; ++i) {
+      const double w = (i == 0 || i == n_) ? 0.5 : 1.0;
+      q += w * model_.Path(z.x[static_cast<std::size_t>(i)]).heat_rate_W_m2 / 1e3 * dt_;
+    }
+    return q;
+  }
+
+  // Sum over intervals of ||h_i||_1 (5.72) and the largest |h_i| component.
+  std::pair<double, double> Defects(const Iterate& z) const {
+    double sum = 0.0, worst = 0.0;
+    std::vector<Vector7> f(static_cast<std::size_t>(nodes_));
+    for (int i = 0; i < nodes_; ++i) {
+      const Vector7& x = z.x[static_cast<std::size_t>(i)];
+      f[static_cast<std::size_t>(i)] = model_.Drift(x) + model_.RotationTerms(x);
+      f[static_cast<std::size_t>(i)][models::kSigma] += z.u[static_cast<std::size_t>(i)];
+    }
+    for (int i = 0; i < n_; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const Vector7 hvec = z.x[k + 1] - z.x[k] - 0.5 * dt_ * (f[k] + f[k + 1]);
+      sum += hvec.lpNorm<1>();
+      worst = std::max(worst, hvec.lpNorm<Eigen::Infinity>());
+    }
+    return {sum, worst};
+  }
+
+  // Sum over nodes of ||g_i^+||_1 (5.73), normalized by the limits.
+  double PathViolation(const Iterate& z) const {
+    double sum = 0.0;
+    for (const Vector7& x : z.x) {
+      const models::PathValues p = model_.Path(x);
+      sum += std::max(0.0, p.heat_rate_W_m2 / limits_[0] - 1.0) +
+             std::max(0.0, p.dynamic_pressure_Pa / limits_[1] - 1.0) +
+             std::max(0.0, p.normal_load_g / limits_[2] - 1.0);
+    }
+    return sum;
+  }
+
+  // l1 distance of the final node from the terminal conditions (dimensionless).
+  double TerminalError(const Iterate& z) const {
+    const int states[5] = {models::kR, models::kTheta, models::kPhi, models::kGamma, models::kPsi};
+    double e = 0.0;
+    for (int t = 0; t < 5; ++t) e += std::abs(z.x.back()[states[t]] - target_[t]);
+    return e;
+  }
+
+  // The l1 merit function (5.70, 5.82). The terminal-condition error is
+  // penalized like a dynamics defect (weight mu_1): it is zero once the exact
+  // conditions are imposed, and while the terminal continuation is active it
+  // makes progress toward the target count as a decrease.
+  double Merit(const Iterate& z) const {
+    return Objective(z) +
+           settings_.merit_dynamics_weight * (Defects(z).first + TerminalError(z)) +
+           settings_.merit_path_weight * PathViolation(z);
+  }
+
+  static double Norm2(const std::vector<double>& v) {
+    double s = 0.0;
+    for (double e : v) s += e * e;
+    return std::sqrt(s);
+  }
+
+ private:
+  const models::EntryModel& model_;
+  const ScpProblem& problem_;
+  const ScpSettings& settings_;
+  const models::Scaling& s_;
+  int n_ = 0, nodes_ = 0, base_ = 0, extras_ = 0, num_vars_ = 0;
+  double dt_ = 0.0;
+  double target_[5] = {};
+  double limits_[3] = {};
+  std::vector<Matrix7> jac_;
+  std::vector<Vector7> rhs_;
+  std::vector<models::PathValues> path_;
+  Vector7 reach_;
+  bool terminal_exact_ = true;
+  bool proximal_ = false;
+  double proximal_weight_ = 0.0;
+
+ public:
+  // The proximal weight of the next Build() (it decays over the iterations).
+  void set_proximal_weight(double w) { proximal_weight_ = w; }
+};
+
+// Whether a subproblem solution can serve as the next iterate. An SCP step
+// needs far less than the solver's 1e-8 accuracy: a solve that stopped early
+// (iteration limit or stalled progress) is still used when its residuals are
+// small, since the next linearization corrects it anyway.
+bool Usable(const socp::Result& r) {
+  if (r.status == socp::Status::kOptimal || r.status == socp::Status::kOptimalInaccurate) return true;
+  const bool stopped_early =
+      r.status == socp::Status::kMaxIterations || r.status == socp::Status::kNumericalError;
+  return stopped_early && r.x.size() > 0 && r.x.allFinite() && r.primal_residual <= 1e-6 &&
+         r.dual_residual <= 1e-6 && r.relative_gap <= 1e-3;
+}
+
+}  // namespace
+
+const char* ToString(Objective objective) {
+  switch (objective) {
+    case Objective::kMinFinalSpeed: return "min-final-speed";
+    case Objective::kMaxFinalSpeed: return "max-final-speed";
+    case Objective::kMinHeatLoad: return "min-heat-load";
+  }
+  return "unknown";
+}
+
+const char* ToString(Algorithm algorithm) {
+  switch (algorithm) {
+    case Algorithm::kBasic: return "basic";
+    case Algorithm::kLineSearch: return "line-search";
+    case Algorithm::kTrustRegion: return "trust-region";
+  }
+  return "unknown";
+}
+
+const char* ToString(ScpStatus status) {
+  switch (status) {
+    case ScpStatus::kConverged: return "converged";
+    case ScpStatus::kMaxIterations: return "max_iterations";
+    case ScpStatus::kSolverFailure: return "solver_failure";
+  }
+  return "unknown";
+}
+
+Objective ParseObjective(const std::string& name, const std::string& source, const std::string& field) {
+  for (Objective o : {Objective::kMinFinalSpeed, Objective::kMaxFinalSpeed, Objective::kMinHeatLoad}) {
+    if (name == ToString(o)) return o;
+  }
+  throw InputError(source, 0, field,
+                   fmt::format("expected min-final-speed, max-final-speed or min-heat-load, found '{}'", name));
+}
+
+Algorithm ParseAlgorithm(const std::string& name, const std::string& source, const std::string& field) {
+  for (Algorithm a : {Algorithm::kBasic, Algorithm::kLineSearch, Algorithm::kTrustRegion}) {
+    if (name == ToString(a)) return a;
+  }
+  throw InputError(source, 0, field,
+                   fmt::format("expected basic, line-search or trust-region, found '{}'", name));
+}
+
+StateVectorSi ScpSettings::Tolerance() const {
+  if (tolerance) return *tolerance;
+  if (algorithm == Algorithm::kBasic) return {100.0, 0.05, 0.05, 1.0, 0.05, 0.05, 1.0};
+  return {200.0, 0.1, 0.1, 1.0, 0.1, 0.1, 1.0};
+}
+
+void ScpSettings::Validate() const {
+  auto fail = [](const std::string& what) { throw ApiError("ScpSettings: " + what); };
+  if (intervals < 4 || intervals > 5000) fail("intervals must be in [4, 5000]");
+  if (max_iterations < 1 || max_iterations > 1000) fail("max_iterations must be in [1, 1000]");
+  for (int j = 0; j < 7; ++j) {
+    if (!(trust_region[static_cast<std::size_t>(j)] > 0.0)) fail("trust_region entries must be positive");
+    if (!(initial_trust_region[static_cast<std::size_t>(j)] > 0.0)) {
+      fail("initial_trust_region entries must be positive");
+    }
+    if (!(Tolerance()[static_cast<std::size_t>(j)] > 0.0)) fail("tolerance entries must be positive");
+  }
+  if (!(slack_weight > 0.0)) fail("slack_weight must be positive");
+  if (!(control_regularization >= 0.0)) fail("control_regularization must be >= 0");
+  if (!(proximal_weight >= 0.0)) fail("proximal_weight must be >= 0");
+  if (!(proximal_decay > 0.0 && proximal_decay <= 1.0)) fail("proximal_decay must be in (0, 1]");
+  if (!(merit_dynamics_weight > 0.0) || !(merit_path_weight > 0.0)) fail("merit weights must be positive");
+  if (!(goldstein_parameter > 0.0 && goldstein_parameter < 0.5)) fail("goldstein_parameter must be in (0, 0.5)");
+  if (!(contraction > 0.0 && contraction < 1.0)) fail("contraction must be in (0, 1)");
+  if (max_line_search_steps < 1) fail("max_line_search_steps must be >= 1");
+  if (!(virtual_control_weight > 0.0)) fail("virtual_control_weight must be positive");
+  if (!(acceptance_ratio > 0.0 && acceptance_ratio < 1.0)) fail("acceptance_ratio must be in (0, 1)");
+  if (!(trust_region_growth > 1.0)) fail("trust_region_growth must be > 1");
+  if (!(trust_region_shrink > 0.0 && trust_region_shrink < 1.0)) fail("trust_region_shrink must be in (0, 1)");
+  if (!(altitude_max_m > altitude_min_m)) fail("altitude_max_m must exceed altitude_min_m");
+  if (!(speed_max_m_s > speed_min_m_s && speed_min_m_s > 0.0)) fail("speed bounds must satisfy 0 < min < max");
+  if (!(flight_path_max_deg > flight_path_min_deg)) fail("flight-path bounds must satisfy min < max");
+  solver.Validate();
+}
+
+ScpSettings ParseScpSettings(const ConfigNode& node) {
+  node.ExpectOnly({"objective", "algorithm", "nodes", "max_iterations", "trust_region",
+                   "initial_trust_region", "tolerance", "slack_weight", "merit_dynamics_weight",
+                   "merit_path_weight", "control_regularization", "proximal_weight", "proximal_decay", "goldstein_parameter", "contraction",
+                   "max_line_search_steps", "virtual_control_weight", "acceptance_ratio",
+                   "trust_region_growth", "trust_region_shrink", "initial_guess_bank_deg"});
+  ScpSettings s;
+  if (node.Has("objective")) {
+    s.objective = ParseObjective(node.GetString("objective"), node.source(), "optimizer.objective");
+  }
+  if (node.Has("algorithm")) {
+    s.algorithm = ParseAlgorithm(node.GetString("algorithm"), node.source(), "optimizer.algorithm");
+  }
+  s.intervals = static_cast<int>(node.GetIntIn("nodes", 4, 5000, s.intervals));
+  s.max_iterations = static_cast<int>(node.GetIntIn("max_iterations", 1, 1000, s.max_iterations));
+  auto read7 = [&](const char* key, StateVectorSi& out) {
+    if (!node.Has(key)) return;
+    const ConfigNode child = node.Child(key);
+    child.ExpectOnly({"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s", "flight_path_deg",
+                      "heading_deg", "bank_deg"});
+    const char* names[7] = {"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s",
+                            "flight_path_deg", "heading_deg", "bank_deg"};
+    for (std::size_t j = 0; j < 7; ++j) out[j] = child.GetDoubleIn(names[j], 1e-9, 1e9, out[j]);
+  };
+  read7("trust_region", s.trust_region);
+  read7("initial_trust_region", s.initial_trust_region);
+  if (node.Has("tolerance")) {
+    StateVectorSi t = s.Tolerance();
+    read7("tolerance", t);
+    s.tolerance = t;
+  }
+  s.slack_weight = node.GetDoubleIn("slack_weight", 1e-12, 1e12, s.slack_weight);
+  s.control_regularization =
+      node.GetDoubleIn("control_regularization", 0.0, 1e6, s.control_regularization);
+  s.proximal_weight = node.GetDoubleIn("proximal_weight", 0.0, 1e6, s.proximal_weight);
+  s.proximal_decay = node.GetDoubleIn("proximal_decay", 1e-3, 1.0, s.proximal_decay);
+  s.merit_dynamics_weight = node.GetDoubleIn("merit_dynamics_weight", 1e-12, 1e12, s.merit_dynamics_weight);
+  s.merit_path_weight = node.GetDoubleIn("merit_path_weight", 1e-12, 1e12, s.merit_path_weight);
+  s.goldstein_parameter = node.GetDoubleIn("goldstein_parameter", 1e-6, 0.499999, s.goldstein_parameter);
+  s.contraction = node.GetDoubleIn("contraction", 1e-3, 0.999, s.contraction);
+  s.max_line_search_steps = static_cast<int>(node.GetIntIn("max_line_search_steps", 1, 100, s.max_line_search_steps));
+  s.virtual_control_weight = node.GetDoubleIn("virtual_control_weight", 1e-12, 1e12, s.virtual_control_weight);
+  s.acceptance_ratio = node.GetDoubleIn("acceptance_ratio", 1e-6, 0.999999, s.acceptance_ratio);
+  s.trust_region_growth = node.GetDoubleIn("trust_region_growth", 1.000001, 100.0, s.trust_region_growth);
+  s.trust_region_shrink = node.GetDoubleIn("trust_region_shrink", 1e-6, 0.999999, s.trust_region_shrink);
+  if (node.Has("initial_guess_bank_deg") && !(node.Child("initial_guess_bank_deg").IsScalar() &&
+                                               node.GetString("initial_guess_bank_deg") == "auto")) {
+    const ConfigNode banks = node.Child("initial_guess_bank_deg");
+    const std::vector<double> v = banks.AsDoubleList();
+    if (v.size() != 2 || std::abs(v[0]) > 90.0 || std::abs(v[1]) > 90.0) {
+      banks.Fail("expected 'auto' or [start_bank_deg, end_bank_deg] within +-90");
+    }
+    s.initial_guess_bank_deg = std::array<double, 2>{v[0], v[1]};
+  }
+  return s;
+}
+
+ScpProblem ProblemFromMission(const mission::Mission& m, const models::Scaling& scaling) {
+  ScpProblem p;
+  p.initial_state = m.entry.ToScaled(scaling);
+  p.initial_time_s = m.entry.time_s;
+  p.final_time_s = m.flight_time_s;
+  p.target = m.target;
+  p.limits = m.limits;
+  return p;
+}
+
+namespace {
+
+// Flies the nominal model from the initial state under the bank command that
+// runs linearly from `start_bank_deg` at t0 to `end_bank_deg` at tf (reached
+// through the rate-limited actuator from the entry bank) and samples it on
+// the grid, bank rates included.
+NodeTrajectory PropagateGuess(const models::EntryModel& model, const ScpProblem& problem,
+                              int intervals, double start_bank_deg, double end_bank_deg,
+                              plant::FlightSummary* summary) {
+  const models::Scaling& s = model.scaling();
+  plant::PlantOptions options;
+  options.altitude_floor_m = -1e9;  // the guess may dip arbitrarily: never stop early
+  options.output_step_s = (problem.final_time_s - problem.initial_time_s) / intervals;
+  options.relative_tolerance = 1e-8;
+  options.absolute_tolerance = 1e-8;
+  options.bank_rate_limit_deg_s = problem.limits.bank_rate_max_deg_s;
+  const plant::FlightState start =
+      plant::FlightState::FromScaled(problem.initial_state, problem.initial_time_s, s);
+  const plant::BankCommand command({problem.initial_time_s, problem.final_time_s},
+                                   {start_bank_deg, end_bank_deg});
+  plant::Trajectory traj;
+  const plant::FlightSummary flown =
+      plant::Fly(model, {}, options, start, command, problem.final_time_s, &traj);
+  if (summary) *summary = flown;
+  NodeTrajectory guess;
+  const int nodes = intervals + 1;
+  const double dt = (problem.final_time_s - problem.initial_time_s) / intervals;
+  for (int i = 0; i < nodes; ++i) {
+    const double t = problem.initial_time_s + dt * i;
+    // The samples sit on the grid; if the flight failed early the last state is held.
+    std::size_t k = 0;
+    while (k + 1 < traj.size() && traj.time_s[k + 1] <= t + 1e-6) ++k;
+    guess.time_s.push_back(t);
+    guess.x.push_back(traj.StateAt(k).ToScaled(s));
+    guess.u.push_back(traj.bank_rate_deg_s[k] * kDegToRad * s.time_s());
+  }
+  guess.x.front() = problem.initial_state;
+  return guess;
+}
+
+}  // namespace
+
+NodeTrajectory InitialGuess(const models::EntryModel& model, const ScpProblem& problem,
+                            const ScpSettings& settings) {
+  if (settings.initial_guess_bank_deg) {
+    const auto& banks = *settings.initial_guess_bank_deg;
+    return PropagateGuess(model, problem, settings.intervals, banks[0], banks[1], nullptr);
+  }
+  const models::Scaling& s = model.scaling();
+  const Vector7 radius = ToScaledPerState(
+      settings.algorithm == Algorithm::kTrustRegion ? settings.initial_trust_region
+                                                    : settings.trust_region,
+      s);
+  const double target[5] = {s.RadiusFromAltitude(problem.target.altitude_m),
+                            problem.target.longitude_deg * kDegToRad,
+                            problem.target.latitude_deg * kDegToRad,
+                            problem.target.flight_path_deg * kDegToRad,
+                            problem.target.heading_deg * kDegToRad};
+  const int states[5] = {models::kR, models::kTheta, models::kPhi, models::kGamma, models::kPsi};
+  const double limit = std::min(60.0, problem.limits.bank_max_deg);
+  NodeTrajectory best;
+  double best_score = std::numeric_limits<double>::infinity();
+  for (double start_bank = -limit; start_bank <= limit + 1e-9; start_bank += 10.0) {
+    for (double end_bank = -limit; end_bank <= limit + 1e-9; end_bank += 10.0) {
+      plant::FlightSummary flown;
+      NodeTrajectory guess =
+          PropagateGuess(model, problem, settings.intervals, start_bank, end_bank, &flown);
+      const Vector7& xf = guess.x.back();
+      double score = 0.0;
+      for (int t = 0; t < 5; ++t) {
+        score = std::max(score, std::abs(xf[states[t]] - target[t]) / radius[states[t]]);
+      }
+      const double excess =
+          std::max({0.0, flown.heat_rate_W_m2.value / problem.limits.heat_rate_W_m2 - 1.0,
+                    flown.dynamic_pressure_Pa.value / problem.limits.dynamic_pressure_Pa - 1.0,
+                    flown.normal_load_g.value / problem.limits.normal_load_g - 1.0});
+      score += 100.0 * excess;
+      if (score < best_score - 1e-12) {
+        best_score = score;
+        best = std::move(guess);
+      }
+    }
+  }
+  return best;
+}
+
+ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
+                   const ScpSettings& settings, const NodeTrajectory* initial_guess) {
+  settings.Validate();
+  const auto start = Clock::now();
+  const models::Scaling& s = model.scaling();
+  Transcription tr(model, problem, settings);
+  NodeTrajectory guess = initial_guess ? *initial_guess : InitialGuess(model, problem, settings);
+  if (static_cast<int>(guess.size()) != tr.nodes()) {
+    throw ApiError(fmt::format("Optimize: initial guess has {} nodes, the grid has {}", guess.size(),
+                               tr.nodes()));
+  }
+  if (!settings.export_directory.empty()) std::filesystem::create_directories(settings.export_directory);
+
+  Iterate ref;
+  ref.x = guess.x;
+  ref.u = guess.u;
+  ref.x.front() = problem.initial_state;
+  tr.Complete(ref);
+  const Vector7 tolerance = ToScaledPerState(settings.Tolerance(), s);
+  const Vector7 box = ToScaledPerState(
+      settings.algorithm == Algorithm::kTrustRegion ? settings.initial_trust_region : settings.trust_region, s);
+  double radius_scale = 1.0;
+  // Adaptive proximal weight (basic algorithm): halved after an iteration
+  // whose largest normalized change shrank by at least the decay factor,
+  // doubled when it did not (a stall or a cycle), within [w/64, 64 w].
+  double proximal_weight = settings.proximal_weight;
+  double previous_change = std::numeric_limits<double>::infinity();
+
+  ScpResult result;
+  std::unique_ptr<socp::Solver> solver;
+  double merit_ref = tr.Merit(ref);
+  Iterate last = ref;
+
+  for (int k = 1; k <= settings.max_iterations; ++k) {
+    // Solve the subproblem. If it is infeasible (the hard terminal conditions
+    // cannot be reached inside the trust region, typically from a poor initial
+    // guess), widen the trust region by 2x, up to 16x, for this iteration only.
+    tr.set_proximal_weight(proximal_weight);
+    socp::Result sol;
+    double widening = 1.0;
+    IterationRecord rec;
+    rec.iteration = k;
+    for (;;) {
+      const socp::Problem prob = tr.Build(ref, box * (radius_scale * widening));
+      if (!settings.export_directory.empty()) {
+        socp::WriteCbfFile(socp::FromProblem(prob),
+                           widening == 1.0
+                               ? fmt::format("{}/iteration_{:03d}.cbf", settings.export_directory, k)
+                               : fmt::format("{}/iteration_{:03d}_widened_{:g}.cbf",
+                                             settings.export_directory, k, widening));
+      }
+      if (!solver) {
+        solver = std::make_unique<socp::Solver>(prob, settings.solver);
+      } else {
+        solver->UpdateData(prob.c, prob.A, prob.b, prob.G, prob.h);
+        solver->UpdateObjectiveConstant(prob.objective_constant);
+      }
+      sol = solver->Solve();
+      ++result.socp_solves;
+      result.solver_time_s += sol.solve_time_s + sol.setup_time_s;
+      rec.solver_iterations += sol.iterations;
+      rec.solver_time_s += sol.solve_time_s + sol.setup_time_s;
+      const bool infeasible = sol.status == socp::Status::kPrimalInfeasible ||
+                              sol.status == socp::Status::kPrimalInfeasibleInaccurate;
+      if (!infeasible || widening >= 16.0) break;
+      widening *= 2.0;
+    }
+    rec.solver_status = socp::ToString(sol.status);
+    rec.trust_radius_scale = radius_scale * widening;
+    if (!Usable(sol)) {
+      rec.accepted = false;
+      result.history.push_back(rec);
+      result.status = ScpStatus::kSolverFailure;
+      result.message = fmt::format("SOCP subproblem {} ended with status {}", k, rec.solver_status);
+      break;
+    }
+    Iterate z = tr.Extract(sol.x);
+    Vector7 change = Vector7::Zero();
+    for (std::size_t i = 0; i < z.x.size(); ++i) change = change.cwiseMax((z.x[i] - ref.x[i]).cwiseAbs());
+    rec.max_change = ToSiPerState(change, s);
+    const bool small = k > 1 && tr.terminal_exact() && (change.array() <= tolerance.array()).all();
+    const double normalized_change = (change.array() / tolerance.array()).maxCoeff();
+    if (tr.terminal_exact()) {
+      const double w0 = settings.proximal_weight;
+      proximal_weight = normalized_change <= settings.proximal_decay * previous_change
+                            ? std::max(w0 / 64.0, 0.5 * proximal_weight)
+                            : std::min(64.0 * w0, 2.0 * proximal_weight);
+      previous_change = normalized_change;
+    }
+
+    Iterate accepted = z;
+    if (settings.algorithm == Algorithm::kLineSearch && !small) {
+      // Backtracking along p = z - ref with the Goldstein sufficient-decrease test.
+      const double eps = 1e-6;
+      const double directional = (tr.Merit(ref.Axpy(eps, z)) - merit_ref) / eps;
+      double alpha = 1.0;
+      for (int step = 0; step < settings.max_line_search_steps; ++step) {
+        const double trial = tr.Merit(ref.Axpy(alpha, z));
+        if (directional >= 0.0 || trial <= merit_ref + settings.goldstein_parameter * alpha * directional) break;
+        alpha *= settings.contraction;
+      }
+      rec.step_length = alpha;
+      accepted = ref.Axpy(alpha, z);
+    }
+    if (settings.algorithm == Algorithm::kTrustRegion && !small) {
+      const double actual = merit_ref - tr.Merit(z);
+      const double predicted = merit_ref - tr.ModelMerit(z);
+      rec.step_length = predicted != 0.0 ? actual / predicted : 1.0;  // the ratio rho
+      if (predicted > 0.0 && actual >= settings.acceptance_ratio * predicted) {
+        radius_scale *= settings.trust_region_growth;
+      } else {
+        radius_scale *= settings.trust_region_shrink;
+        rec.accepted = false;
+        accepted = ref;
+      }
+    }
+    const auto defects = tr.Defects(accepted);
+    rec.defect_norm = defects.second;
+    rec.merit = tr.Merit(accepted);
+    switch (settings.objective) {
+      case Objective::kMinFinalSpeed:
+      case Objective::kMaxFinalSpeed: rec.objective = s.SpeedToSi(accepted.x.back()[models::kV]); break;
+      case Objective::kMinHeatLoad: rec.objective = tr.HeatLoadSeedUnits(accepted) * 1e3 * s.time_s(); break;
+    }
+    result.history.push_back(rec);
+    result.iterations = k;
+    ref = accepted;
+    merit_ref = rec.merit;
+    last = z;
+    if (small) {
+      result.status = ScpStatus::kConverged;
+      ref = z;
+      break;
+    }
+  }
+  if (result.status != ScpStatus::kConverged && result.status != ScpStatus::kSolverFailure) {
+    result.status = ScpStatus::kMaxIterations;
+    result.message = fmt::format("not converged within {} iterations", settings.max_iterations);
+  }
+  // The result trajectory: the converged (or last accepted) iterate.
+  result.trajectory.time_s.resize(static_cast<std::size_t>(tr.nodes()));
+  for (int i = 0; i < tr.nodes(); ++i) {
+    result.trajectory.time_s[static_cast<std::size_t>(i)] =
+        problem.initial_time_s + s.TimeToSi(tr.dt()) * i;
+  }
+  result.trajectory.x = ref.x;
+  result.trajectory.u = ref.u;
+  result.heat_load_seed_units = tr.HeatLoadSeedUnits(ref);
+  result.objective_value = settings.objective == Objective::kMinHeatLoad
+                               ? result.heat_load_seed_units * 1e3 * s.time_s()
+                               : s.SpeedToSi(ref.x.back()[models::kV]);
+  result.total_time_s = Seconds(start);
+  return result;
+}
+
+}  // namespace corridor::scp

@@ -1,0 +1,86 @@
+#pragma once
+// The interior-point KKT system
+//
+//   [ 0  A'  G'   ] [dx]   [rx]
+//   [ A  0   0    ] [dy] = [ry]
+//   [ G  0  -W'W  ] [dz]   [rz]
+//
+// assembled once as a sparse quasi-definite matrix (with static
+// regularization +delta on the x block and -delta on the y and z blocks),
+// ordered and analyzed once, refactored numerically for each new NT scaling,
+// and solved with iterative refinement against the unregularized matrix.
+//
+// Orthant rows contribute a diagonal. A second-order cone of dimension q <=
+// dense_cone_max_dimension contributes its dense q x q block -W^2. A larger
+// cone uses the sparse expansion W^2 = eta^2 (D + u u' - v v') (D diagonal
+// with entries of order one) with two extra rows [eta u' 1] and [eta v' -1],
+// so that it costs O(q) nonzeros; eliminating the extra rows gives back -W^2
+// exactly. The extra rows are ordered after all x, y, z rows (u rows before v
+// rows), which fixes the signs of their pivots (+ for u, - for v) and avoids
+// element growth when the scaling becomes ill-conditioned near the cone
+// boundary; the x, y, z block itself is quasi-definite and any fill-reducing
+// order is safe for it.
+
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "core/solver/cones.h"
+#include "core/solver/ldl.h"
+#include "core/solver/socp.h"
+
+namespace corridor::socp {
+
+class KktSolver {
+ public:
+  // Builds and analyzes the pattern for A (p x n) and G (m x n, m =
+  // cones.dimension()), both compressed. Keeps references to A, G and cones,
+  // which must outlive this object and keep their patterns.
+  KktSolver(const SparseMatrix& A, const SparseMatrix& G, const ConeSet& cones,
+            int dense_cone_max_dimension, double static_regularization);
+
+  // Copies the current values of A and G into the factorization matrix.
+  void UpdateMatrices();
+  // Writes the cone blocks for `scaling` (which it keeps a pointer to for the
+  // refinement residuals) and refactors. Returns false on a non-finite pivot.
+  bool Factor(const NtScaling& scaling, double epsilon, double delta);
+  int last_regularized_pivots() const { return last_regularized_; }
+
+  // Solves K [x; y; z] = rhs (both of size n + p + m) with at most
+  // `refinement_steps` refinement steps, stopping at residual <= tolerance *
+  // (1 + ||rhs||_inf) or when a step reduces the residual by less than a
+  // factor of 5 (a step that does not reduce it is undone). Returns the final
+  // residual infinity norm.
+  double Solve(const Eigen::Ref<const Eigen::VectorXd>& rhs, Eigen::Ref<Eigen::VectorXd> solution,
+               int refinement_steps, double tolerance);
+
+  // out = K v for the unregularized reduced matrix (sizes n + p + m).
+  void Multiply(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) const;
+
+  int reduced_size() const { return n_ + p_ + m_; }
+  int expanded_size() const { return ldl_.size(); }
+  long long factor_nonzeros() const { return ldl_.factor_nonzeros(); }
+
+ private:
+  const SparseMatrix& A_;
+  const SparseMatrix& G_;
+  const ConeSet& cones_;
+  const NtScaling* scaling_ = nullptr;
+  int n_, p_, m_;
+  int dense_max_;
+  double static_reg_;
+  QuasiDefiniteLdl ldl_;
+  std::vector<signed char> sign_;
+  // Positions in ldl_.values() of: A entries (A's storage order), G entries,
+  // the x and y diagonals, and the cone entries in the order written by
+  // Factor().
+  std::vector<int> a_pos_, g_pos_, x_diag_pos_, y_diag_pos_, cone_pos_;
+  // Indices (in the expanded system) of the two extra rows of each expanded cone.
+  std::vector<int> expanded_cone_, extra_u_;
+  // Workspaces.
+  Eigen::VectorXd work_, residual_, correction_, best_;
+  Eigen::VectorXd wz_;
+  int last_regularized_ = 0;
+};
+
+}  // namespace corridor::socp

@@ -1,0 +1,419 @@
+#include "reports/report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+
+#include "core/common/error.h"
+
+namespace corridor::reports {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A JSON number, or null when it is not finite.
+nlohmann::json Number(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return v;
+}
+
+std::string PercentKey(double percent) { return fmt::format("{}", percent); }
+
+nlohmann::json SummaryJson(const MetricSummary& m) {
+  nlohmann::json j;
+  j["count"] = m.summary.count;
+  j["mean"] = Number(m.summary.mean);
+  j["std"] = Number(m.summary.std);
+  j["min"] = Number(m.summary.min);
+  j["max"] = Number(m.summary.max);
+  nlohmann::json p = nlohmann::json::object();
+  for (const Percentile& q : m.summary.percentiles) p[PercentKey(q.percent)] = Number(q.value);
+  j["percentiles"] = p;
+  j["nan_count"] = m.summary.nan_count;
+  j["units"] = m.units;
+  return j;
+}
+
+std::vector<MetricSummary> Summaries(const std::vector<NumericColumn>& columns) {
+  std::vector<MetricSummary> out;
+  out.reserve(columns.size());
+  for (const NumericColumn& c : columns) out.push_back({c.name, c.units, summarize(c.values)});
+  return out;
+}
+
+// True when a POSIX shell would take the word as it is.
+bool ShellSafe(const std::string& word) {
+  if (word.empty()) return false;
+  return std::all_of(word.begin(), word.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '/' ||
+           c == '.' || c == '_' || c == '-' || c == '+' || c == ':' || c == ',' || c == '@' ||
+           c == '%' || c == '=';
+  });
+}
+
+std::string ShellQuote(const std::string& word) {
+  if (ShellSafe(word)) return word;
+  std::string out = "'";
+  for (const char c : word) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+std::optional<Footprint> ComputeFootprint(const Store& store, double probability) {
+  const NumericColumn* lat = store.find("final_latitude_deg");
+  const NumericColumn* lon = store.find("final_longitude_deg");
+  if (lat == nullptr || lon == nullptr) return std::nullopt;
+  std::vector<double> la;
+  std::vector<double> lo;
+  for (std::size_t i = 0; i < store.trials(); ++i) {
+    if (store.status[i] != 0) continue;
+    if (!std::isfinite(lat->values[i]) || !std::isfinite(lon->values[i])) continue;
+    la.push_back(lat->values[i]);
+    lo.push_back(lon->values[i]);
+  }
+  if (la.empty()) return std::nullopt;
+  Footprint f;
+  f.count = la.size();
+  f.probability = probability;
+  f.has_target =
+      std::isfinite(store.target_latitude_deg) && std::isfinite(store.target_longitude_deg);
+  if (f.has_target) {
+    f.target_latitude_deg = store.target_latitude_deg;
+    f.target_longitude_deg = store.target_longitude_deg;
+  } else {
+    double sla = 0.0;
+    double slo = 0.0;
+    for (std::size_t i = 0; i < la.size(); ++i) {
+      sla += la[i];
+      slo += lo[i];
+    }
+    f.target_latitude_deg = sla / static_cast<double>(la.size());
+    f.target_longitude_deg = slo / static_cast<double>(la.size());
+  }
+  const double rad = std::numbers::pi / 180.0;
+  const double c = std::cos(f.target_latitude_deg * rad);
+  for (std::size_t i = 0; i < la.size(); ++i) {
+    double dlon = lo[i] - f.target_longitude_deg;
+    // Take the short way round the antimeridian.
+    dlon = std::remainder(dlon, 360.0);
+    f.east_km.push_back(kFootprintRadiusKm * dlon * rad * c);
+    f.north_km.push_back(kFootprintRadiusKm * (la[i] - f.target_latitude_deg) * rad);
+  }
+  const double n = static_cast<double>(f.count);
+  for (std::size_t i = 0; i < f.count; ++i) {
+    f.mean_east_km += f.east_km[i] / n;
+    f.mean_north_km += f.north_km[i] / n;
+  }
+  if (f.count >= 2) {
+    for (std::size_t i = 0; i < f.count; ++i) {
+      const double de = f.east_km[i] - f.mean_east_km;
+      const double dn = f.north_km[i] - f.mean_north_km;
+      f.cov_ee += de * de;
+      f.cov_en += de * dn;
+      f.cov_nn += dn * dn;
+    }
+    f.cov_ee /= n - 1.0;
+    f.cov_en /= n - 1.0;
+    f.cov_nn /= n - 1.0;
+  } else {
+    f.cov_ee = f.cov_en = f.cov_nn = kNaN;
+  }
+  // Eigen-decomposition of the symmetric 2x2 covariance.
+  const double tr = f.cov_ee + f.cov_nn;
+  const double diff = f.cov_ee - f.cov_nn;
+  const double root = std::sqrt(diff * diff / 4.0 + f.cov_en * f.cov_en);
+  const double l1 = std::max(0.0, tr / 2.0 + root);
+  const double l2 = std::max(0.0, tr / 2.0 - root);
+  const double chi2 = -2.0 * std::log(1.0 - probability);
+  f.semi_major_km = std::sqrt(chi2 * l1);
+  f.semi_minor_km = std::sqrt(chi2 * l2);
+  f.orientation_deg = 0.5 * std::atan2(2.0 * f.cov_en, diff) / rad;
+  return f;
+}
+
+}  // namespace
+
+bool constraint_held(const Store& store, const std::string& constraint, std::size_t row) {
+  if (store.status[row] != 0) return false;
+  if (constraint == "all") {
+    for (const char* c : kConstraintNames) {
+      if (!constraint_held(store, c, row)) return false;
+    }
+    return true;
+  }
+  const NumericColumn* margin = store.find("margin_" + constraint);
+  if (margin == nullptr) throw ApiError("constraint_held: unknown constraint " + constraint);
+  return margin->values[row] >= 0.0;  // false for NaN
+}
+
+const MetricSummary* Report::metric(const std::string& name) const {
+  for (const MetricSummary& m : metrics) {
+    if (m.name == name) return &m;
+  }
+  return nullptr;
+}
+
+const ConstraintResult* Report::constraint(const std::string& name) const {
+  for (const ConstraintResult& c : constraints) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+std::string rerun_command(const std::string& store_path, std::int64_t trial_index) {
+  return fmt::format("corridor rerun {} --trial {}", ShellQuote(store_path), trial_index);
+}
+
+ConstraintResult constraint_result(const Store& store, const std::string& constraint,
+                                   double confidence, double target_probability) {
+  ConstraintResult r;
+  r.name = constraint;
+  r.limit = store.limit(constraint);
+  r.trials = store.trials();
+  for (std::size_t i = 0; i < store.trials(); ++i) {
+    if (constraint_held(store, constraint, i)) ++r.held;
+  }
+  const std::uint64_t not_held = r.trials - r.held;
+  if (r.trials > 0) {
+    r.probability = static_cast<double>(r.held) / static_cast<double>(r.trials);
+    r.interval = clopper_pearson(r.held, r.trials, confidence);
+    r.lower_one_sided = clopper_pearson_lower(r.held, r.trials, confidence);
+  } else {
+    r.probability = kNaN;
+    r.interval = {0.0, 1.0};
+    r.lower_one_sided = 0.0;
+  }
+  r.demonstrated = r.trials > 0 && r.lower_one_sided >= target_probability;
+  r.trials_needed_no_failures = demonstration_trials(target_probability, confidence, 0);
+  r.trials_needed = demonstration_trials(target_probability, confidence, not_held);
+  r.additional_trials = additional_trials(r.trials, not_held, target_probability, confidence);
+  return r;
+}
+
+Report build_report(const Store& store, const ReportOptions& options) {
+  if (!(options.confidence > 0.0 && options.confidence < 1.0)) {
+    throw InputError("command line", 0, "--confidence",
+                     "expected a confidence strictly between 0 and 1 (for example 0.95)");
+  }
+  if (!(options.target_probability > 0.0 && options.target_probability < 1.0)) {
+    throw InputError("command line", 0, "--target",
+                     "expected a target probability strictly between 0 and 1 (for example 0.9973)");
+  }
+  Report report;
+  report.options = options;
+  report.store_path = store.path;
+  report.corridor_version = store.corridor_version;
+  report.created_utc = store.created_utc;
+  report.seed = store.seed;
+  report.trials_planned = store.trials_planned;
+  report.complete = store.complete;
+  report.guidance = store.guidance;
+  report.trials = store.trials();
+  report.failed = store.failed();
+  report.metrics = Summaries(store.columns);
+  report.inputs = Summaries(store.inputs);
+  if (store.cycles) report.cycles = Summaries(store.cycles->numeric);
+
+  for (const char* c : kConstraintNames) {
+    report.constraints.push_back(
+        constraint_result(store, c, options.confidence, options.target_probability));
+  }
+  report.constraints.push_back(
+      constraint_result(store, "all", options.confidence, options.target_probability));
+
+  // Failures grouped by status and reason.
+  std::map<std::pair<std::int64_t, std::string>, FailureGroup> groups;
+  for (std::size_t i = 0; i < store.trials(); ++i) {
+    if (store.status[i] == 0) continue;
+    FailureGroup& g = groups[{store.status[i], store.failure_reason[i]}];
+    g.status = store.status[i];
+    g.reason = store.failure_reason[i];
+    ++g.count;
+    g.trials.push_back(store.trial_index[i]);
+  }
+  for (auto& entry : groups) {
+    std::sort(entry.second.trials.begin(), entry.second.trials.end());
+    report.failures.push_back(std::move(entry.second));
+  }
+  std::stable_sort(report.failures.begin(), report.failures.end(),
+                   [](const FailureGroup& a, const FailureGroup& b) { return a.count > b.count; });
+
+  // Worst trials per margin.
+  for (const char* c : kConstraintNames) {
+    const std::string name = std::string("margin_") + c;
+    const NumericColumn* margin = store.find(name);
+    std::vector<std::size_t> rows;
+    for (std::size_t i = 0; i < store.trials(); ++i) {
+      if (!std::isnan(margin->values[i])) rows.push_back(i);
+    }
+    std::stable_sort(rows.begin(), rows.end(), [&](std::size_t a, std::size_t b) {
+      return margin->values[a] < margin->values[b];
+    });
+    WorstTrials w;
+    w.margin = name;
+    for (std::size_t k = 0; k < rows.size() && k < options.worst_trials; ++k) {
+      const std::size_t i = rows[k];
+      w.trials.push_back({store.trial_index[i], margin->values[i], store.status[i],
+                          rerun_command(store.path, store.trial_index[i])});
+    }
+    report.worst.push_back(std::move(w));
+  }
+
+  // Rank correlation of each margin with each input.
+  for (const char* c : kConstraintNames) {
+    const std::string name = std::string("margin_") + c;
+    const NumericColumn* margin = store.find(name);
+    for (const NumericColumn& input : store.inputs) {
+      report.correlations.push_back({name, input.name, spearman(margin->values, input.values)});
+    }
+  }
+
+  report.footprint = ComputeFootprint(store, 0.9973);
+  return report;
+}
+
+nlohmann::json report_json(const Report& report) {
+  nlohmann::json j;
+  j["trials"] = report.trials;
+  j["failed"] = report.failed;
+  j["confidence"] = report.options.confidence;
+  j["target_probability"] = report.options.target_probability;
+
+  nlohmann::json store;
+  store["path"] = report.store_path;
+  store["corridor_version"] = report.corridor_version;
+  store["created_utc"] = report.created_utc;
+  store["seed"] = report.seed;
+  store["trials_planned"] = report.trials_planned;
+  store["complete"] = report.complete ? nlohmann::json(*report.complete) : nlohmann::json();
+  store["guidance"] = report.guidance;
+  j["store"] = store;
+
+  nlohmann::json metrics = nlohmann::json::object();
+  for (const MetricSummary& m : report.metrics) metrics[m.name] = SummaryJson(m);
+  j["metrics"] = metrics;
+
+  nlohmann::json constraints = nlohmann::json::object();
+  for (const ConstraintResult& c : report.constraints) {
+    nlohmann::json cj;
+    cj["held"] = c.held;
+    cj["trials"] = c.trials;
+    cj["probability"] = Number(c.probability);
+    cj["lower"] = Number(c.interval.lower);
+    cj["upper"] = Number(c.interval.upper);
+    cj["limit"] = Number(c.limit);
+    cj["demonstration"] = {{"target", report.options.target_probability},
+                           {"confidence", report.options.confidence},
+                           {"lower_one_sided", Number(c.lower_one_sided)},
+                           {"demonstrated", c.demonstrated},
+                           {"trials_needed_no_failures", c.trials_needed_no_failures},
+                           {"trials_needed", c.trials_needed},
+                           {"additional_trials", c.additional_trials}};
+    constraints[c.name] = cj;
+  }
+  j["constraints"] = constraints;
+
+  nlohmann::json inputs = nlohmann::json::object();
+  for (const MetricSummary& m : report.inputs) inputs[m.name] = SummaryJson(m);
+  j["inputs"] = inputs;
+  nlohmann::json cycles = nlohmann::json::object();
+  for (const MetricSummary& m : report.cycles) cycles[m.name] = SummaryJson(m);
+  j["cycles"] = cycles;
+
+  nlohmann::json failures = nlohmann::json::array();
+  for (const FailureGroup& g : report.failures) {
+    failures.push_back(
+        {{"status", g.status}, {"reason", g.reason}, {"count", g.count}, {"trials", g.trials}});
+  }
+  j["failures"] = failures;
+
+  nlohmann::json worst = nlohmann::json::object();
+  for (const WorstTrials& w : report.worst) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const WorstTrial& t : w.trials) {
+      list.push_back({{"trial_index", t.trial_index},
+                      {"margin", Number(t.margin)},
+                      {"status", t.status},
+                      {"rerun", t.rerun_command}});
+    }
+    worst[w.margin] = list;
+  }
+  j["worst_trials"] = worst;
+
+  nlohmann::json correlations = nlohmann::json::object();
+  for (const Correlation& c : report.correlations) {
+    correlations[c.margin][c.input] = {{"rho", Number(c.value.rho)},
+                                       {"p_value", Number(c.value.p_value)},
+                                       {"count", c.value.count}};
+  }
+  j["correlations"] = correlations;
+
+  if (report.footprint) {
+    const Footprint& f = *report.footprint;
+    j["footprint"] = {{"count", f.count},
+                      {"target_latitude_deg", Number(f.target_latitude_deg)},
+                      {"target_longitude_deg", Number(f.target_longitude_deg)},
+                      {"centred_on_target", f.has_target},
+                      {"mean_east_km", Number(f.mean_east_km)},
+                      {"mean_north_km", Number(f.mean_north_km)},
+                      {"cov_east_east_km2", Number(f.cov_ee)},
+                      {"cov_east_north_km2", Number(f.cov_en)},
+                      {"cov_north_north_km2", Number(f.cov_nn)},
+                      {"ellipse_probability", f.probability},
+                      {"semi_major_km", Number(f.semi_major_km)},
+                      {"semi_minor_km", Number(f.semi_minor_km)},
+                      {"orientation_deg", Number(f.orientation_deg)}};
+  } else {
+    j["footprint"] = nullptr;
+  }
+  return j;
+}
+
+namespace {
+
+std::string CsvNumber(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{:.17g}", v);
+}
+
+std::string CsvText(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+void write_trials_csv(const Store& store, std::ostream& out) {
+  std::vector<const NumericColumn*> numeric;
+  for (const NumericColumn& c : store.columns) {
+    if (c.name != "trial_index" && c.name != "status") numeric.push_back(&c);
+  }
+  out << "trial_index,status,failure_reason";
+  for (const NumericColumn* c : numeric) out << ',' << CsvText(c->name);
+  for (const NumericColumn& c : store.inputs) out << ',' << CsvText("inputs/" + c.name);
+  out << '\n';
+  for (std::size_t i = 0; i < store.trials(); ++i) {
+    out << store.trial_index[i] << ',' << store.status[i] << ','
+        << CsvText(store.failure_reason[i]);
+    for (const NumericColumn* c : numeric) out << ',' << CsvNumber(c->values[i]);
+    for (const NumericColumn& c : store.inputs) out << ',' << CsvNumber(c.values[i]);
+    out << '\n';
+  }
+}
+
+}  // namespace corridor::reports

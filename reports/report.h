@@ -1,0 +1,199 @@
+#pragma once
+// The numbers of `corridor report`: metric summaries, constraint-satisfaction
+// probabilities with Clopper-Pearson bounds, demonstration sample sizes,
+// failures by reason, the worst trials, rank correlations of margins with the
+// sampled inputs and the terminal footprint. report_json renders them in the
+// shape architecture.md ("Report numbers") gives, plus documented extras
+// (reports/README.md).
+//
+// Definitions used throughout:
+//  - a trial failed when its status is not 0;
+//  - constraint C held in a trial when the trial did not fail and its
+//    margin_C is >= 0 (a NaN margin is not held); "all" held when the three
+//    constraints held;
+//  - metric statistics ignore NaN values (counted as nan_count) and include
+//    every trial, failed or not, that has a value.
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "reports/confidence.h"
+#include "reports/statistics.h"
+#include "reports/store_reader.h"
+
+namespace corridor::reports {
+
+struct ReportOptions {
+  // Confidence of the two-sided Clopper-Pearson intervals and of the
+  // demonstration sample sizes; strictly between 0 and 1.
+  double confidence = 0.95;
+  // The probability a campaign should demonstrate for each constraint;
+  // strictly between 0 and 1.
+  double target_probability = 0.9973;
+  // How many of the lowest-margin trials to list per margin.
+  std::size_t worst_trials = 10;
+};
+
+struct MetricSummary {
+  std::string name;
+  std::string units;
+  SampleSummary summary;
+};
+
+struct ConstraintResult {
+  // heat_rate, dynamic_pressure, normal_load or all.
+  std::string name;
+  // The limit from the store (NaN for "all" or when the store lacks it).
+  double limit = 0.0;
+  std::uint64_t held = 0;
+  std::uint64_t trials = 0;
+  // held / trials (NaN when there are no trials).
+  double probability = 0.0;
+  // Two-sided Clopper-Pearson interval at the report's confidence.
+  Interval interval;
+  // One-sided Clopper-Pearson lower bound at the report's confidence: the
+  // bound a "demonstrated" gate compares with the target probability.
+  double lower_one_sided = 0.0;
+  // True when lower_one_sided >= target probability.
+  bool demonstrated = false;
+  // Trials needed to demonstrate the target with no failure at all
+  // (demonstration_trials(target, confidence, 0)).
+  std::uint64_t trials_needed_no_failures = 0;
+  // Trials needed with the failures observed so far, if every further trial
+  // holds (demonstration_trials(target, confidence, trials - held)).
+  std::uint64_t trials_needed = 0;
+  // trials_needed - trials, or 0 when demonstrated already.
+  std::uint64_t additional_trials = 0;
+};
+
+// Trials that failed with the same status and reason.
+struct FailureGroup {
+  std::int64_t status = 0;
+  std::string reason;
+  std::size_t count = 0;
+  // Their trial indices, ascending (all of them).
+  std::vector<std::int64_t> trials;
+};
+
+struct WorstTrial {
+  std::int64_t trial_index = 0;
+  double margin = 0.0;
+  std::int64_t status = 0;
+  // The command that reproduces the trial, e.g.
+  // "corridor rerun runs/nightly.h5 --trial 17".
+  std::string rerun_command;
+};
+
+struct WorstTrials {
+  // The margin column, e.g. margin_heat_rate.
+  std::string margin;
+  // Lowest margins first; NaN margins are not listed.
+  std::vector<WorstTrial> trials;
+};
+
+struct Correlation {
+  std::string margin;
+  std::string input;
+  RankCorrelation value;
+};
+
+// The terminal footprint of the trials that did not fail, in a local
+// east/north plane around the target: east_km = R (lon - lon_t) cos(lat_t),
+// north_km = R (lat - lat_t), angles in radians, with R = kFootprintRadiusKm
+// (a display approximation; miss_distance_m is the exact great-circle value).
+// When the store has no target the plane is centred on the mean point.
+struct Footprint {
+  std::size_t count = 0;
+  double target_latitude_deg = 0.0;
+  double target_longitude_deg = 0.0;
+  bool has_target = false;
+  std::vector<double> east_km;
+  std::vector<double> north_km;
+  double mean_east_km = 0.0;
+  double mean_north_km = 0.0;
+  // Sample covariance (divisor count - 1) of (east, north), km^2.
+  double cov_ee = 0.0;
+  double cov_en = 0.0;
+  double cov_nn = 0.0;
+  // The covariance ellipse holding probability `probability` of a normal
+  // distribution with this mean and covariance: semi-axes sqrt(chi2 * lambda)
+  // with chi2 = -2 ln(1 - probability) (the 2-dof chi-square quantile) and
+  // lambda the covariance eigenvalues; the major axis is orientation_deg
+  // counter-clockwise from east.
+  double probability = 0.9973;
+  double semi_major_km = 0.0;
+  double semi_minor_km = 0.0;
+  double orientation_deg = 0.0;
+};
+
+inline constexpr double kFootprintRadiusKm = 6371.0088;
+
+struct Report {
+  ReportOptions options;
+  // Store identity, copied from the store.
+  std::string store_path;
+  std::string corridor_version;
+  std::string created_utc;
+  std::int64_t seed = 0;
+  std::int64_t trials_planned = 0;
+  std::optional<bool> complete;
+  std::string guidance;
+  std::size_t trials = 0;
+  std::size_t failed = 0;
+  // One per numeric /trials column, by name.
+  std::vector<MetricSummary> metrics;
+  // One per /trials/inputs column.
+  std::vector<MetricSummary> inputs;
+  // One per numeric /cycles column (empty without /cycles).
+  std::vector<MetricSummary> cycles;
+  // heat_rate, dynamic_pressure, normal_load, all, in that order.
+  std::vector<ConstraintResult> constraints;
+  // By count, most frequent first.
+  std::vector<FailureGroup> failures;
+  std::vector<WorstTrials> worst;
+  // Every margin against every input, margins in constraint order, inputs by
+  // name.
+  std::vector<Correlation> correlations;
+  std::optional<Footprint> footprint;
+
+  const MetricSummary* metric(const std::string& name) const;
+  const ConstraintResult* constraint(const std::string& name) const;
+};
+
+// Computes the report. Throws InputError (field --confidence) when the
+// confidence or target probability is not strictly between 0 and 1.
+Report build_report(const Store& store, const ReportOptions& options = {});
+
+// Whether `constraint` (heat_rate, dynamic_pressure, normal_load or all) held
+// in row `row` of the store, by the rule at the top of this file. Throws
+// ApiError for another name.
+bool constraint_held(const Store& store, const std::string& constraint, std::size_t row);
+
+// The constraint result for one constraint of a store (heat_rate,
+// dynamic_pressure, normal_load or all) at the given confidence and target.
+ConstraintResult constraint_result(const Store& store, const std::string& constraint,
+                                   double confidence, double target_probability);
+
+// The report as JSON: the contract's keys (trials, failed, confidence,
+// metrics, constraints) and the extras documented in reports/README.md.
+// Non-finite numbers are written as null.
+nlohmann::json report_json(const Report& report);
+
+// The trial table as CSV: a header row, then one row per trial with
+// trial_index, status, failure_reason, every other numeric /trials column by
+// name and every input as inputs/<name>. Numbers are written with 17
+// significant digits (they read back to the same double), NaN as "nan";
+// failure reasons are quoted when they need it (RFC 4180).
+void write_trials_csv(const Store& store, std::ostream& out);
+
+// "corridor rerun STORE --trial K", with the store path quoted for a POSIX
+// shell when it needs quoting.
+std::string rerun_command(const std::string& store_path, std::int64_t trial_index);
+
+}  // namespace corridor::reports

@@ -1,0 +1,73 @@
+#include "core/solver/kkt.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <random>
+
+#include "tests/core/solver/test_problems.h"
+
+namespace corridor::socp {
+namespace {
+
+// Dense reduced KKT matrix [0 A' G'; A 0 0; G 0 -W^2] as an independent reference.
+Eigen::MatrixXd DenseKkt(const SparseMatrix& A, const SparseMatrix& G, const ConeSet& cones,
+                         const NtScaling& w) {
+  const int n = static_cast<int>(A.cols()), p = static_cast<int>(A.rows()),
+            m = static_cast<int>(G.rows());
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + p + m, n + p + m);
+  const Eigen::MatrixXd Ad(A), Gd(G);
+  K.block(0, n, n, p) = Ad.transpose();
+  K.block(n, 0, p, n) = Ad;
+  K.block(0, n + p, n, m) = Gd.transpose();
+  K.block(n + p, 0, m, n) = Gd;
+  Eigen::VectorXd col(m);
+  for (int j = 0; j < m; ++j) {
+    cones.ApplyWSquared(w, Eigen::VectorXd::Unit(m, j), col);
+    K.block(n + p, n + p + j, m, 1) = -col;
+  }
+  return K;
+}
+
+class KktTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(KktTest, SolvesAgainstTheDenseMatrix) {
+  const int dense_max = GetParam();  // 64: all cones dense; 2: cones of dim > 2 expanded
+  const Cones cs{4, {3, 6, 1, 9}};
+  const ConeSet cones(cs);
+  const int n = 10, p = 3, m = cones.dimension();
+  const SparseMatrix A = testing::RandomSparse(p, n, 0.4, 1, 2);
+  const SparseMatrix G = testing::RandomSparse(m, n, 0.3, 3, 4);
+  std::mt19937 rng(5);
+  const Eigen::VectorXd s = testing::InteriorPoint(cs, rng);
+  const Eigen::VectorXd z = testing::InteriorPoint(cs, rng);
+  NtScaling w;
+  cones.Allocate(w);
+  ASSERT_TRUE(cones.ComputeScaling(s, z, w));
+  KktSolver kkt(A, G, cones, dense_max, 1e-8);
+  if (dense_max < 9) {
+    EXPECT_EQ(kkt.expanded_size(), n + p + m + 2 * 3);
+  } else {
+    EXPECT_EQ(kkt.expanded_size(), n + p + m);
+  }
+  ASSERT_TRUE(kkt.Factor(w, 1e-13, 2e-7));
+  const Eigen::MatrixXd K = DenseKkt(A, G, cones, w);
+  const Eigen::VectorXd rhs = Eigen::VectorXd::Random(n + p + m);
+  Eigen::VectorXd sol(n + p + m), product(n + p + m);
+  const double residual = kkt.Solve(rhs, sol, 10, 1e-14);
+  const Eigen::VectorXd reference = K.fullPivLu().solve(rhs);
+  EXPECT_LT(residual, 1e-12);
+  EXPECT_LT((sol - reference).norm(), 1e-10 * reference.norm());
+  // Multiply is the unregularized matrix.
+  kkt.Multiply(rhs, product);
+  EXPECT_LT((product - K * rhs).norm(), 1e-12 * (K * rhs).norm());
+  // Without refinement the static regularization leaves a small error only.
+  kkt.Solve(rhs, sol, 0, 1e-14);
+  EXPECT_LT((sol - reference).norm(), 1e-5 * reference.norm());
+}
+
+INSTANTIATE_TEST_SUITE_P(DenseAndExpanded, KktTest, ::testing::Values(64, 2));
+
+}  // namespace
+}  // namespace corridor::socp

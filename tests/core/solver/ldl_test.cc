@@ -1,0 +1,111 @@
+#include "core/solver/ldl.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <random>
+#include <vector>
+
+#include "core/common/error.h"
+
+namespace corridor::socp {
+namespace {
+
+// Upper-triangle CSC arrays of a dense symmetric matrix's nonzero pattern
+// (diagonal always included) and the matching values.
+void ToUpperCsc(const Eigen::MatrixXd& M, std::vector<int>& start, std::vector<int>& rows,
+                std::vector<double>& values) {
+  const int n = static_cast<int>(M.rows());
+  start.assign(1, 0);
+  rows.clear();
+  values.clear();
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i <= j; ++i) {
+      if (i == j || M(i, j) != 0.0) {
+        rows.push_back(i);
+        values.push_back(M(i, j));
+      }
+    }
+    start.push_back(static_cast<int>(rows.size()));
+  }
+}
+
+// A random sparse quasi-definite matrix [H B'; B -C] with H, C positive definite.
+Eigen::MatrixXd RandomQuasiDefinite(int n1, int n2, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const int n = n1 + n2;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) M(i, i) = (i < n1 ? 1.0 : -1.0) * (0.5 + u01(rng));
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < j; ++i) {
+      if (u01(rng) < 0.15) {
+        const bool same_block = (i < n1) == (j < n1);
+        const double v = same_block ? 0.1 * u(rng) : u(rng);
+        M(i, j) = M(j, i) = v;
+      }
+    }
+  }
+  return M;
+}
+
+TEST(QuasiDefiniteLdl, SolvesRandomQuasiDefiniteSystems) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const int n1 = 12, n2 = 9;
+    const Eigen::MatrixXd M = RandomQuasiDefinite(n1, n2, seed);
+    std::vector<int> start, rows;
+    std::vector<double> values;
+    ToUpperCsc(M, start, rows, values);
+    QuasiDefiniteLdl ldl;
+    ldl.Analyze(n1 + n2, start, rows);
+    for (std::size_t p = 0; p < values.size(); ++p) {
+      ldl.values()[ldl.value_index(static_cast<int>(p))] = values[p];
+    }
+    std::vector<signed char> sign(static_cast<std::size_t>(n1 + n2), -1);
+    for (int i = 0; i < n1; ++i) sign[static_cast<std::size_t>(i)] = 1;
+    EXPECT_EQ(ldl.Factor(sign, 1e-13, 1e-7), 0);
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(n1 + n2);
+    Eigen::VectorXd x = b;
+    ldl.Solve(x);
+    const Eigen::VectorXd reference = M.fullPivLu().solve(b);
+    EXPECT_LT((x - reference).norm(), 1e-11 * reference.norm());
+    // The permutation is a permutation.
+    std::vector<int> perm = ldl.permutation();
+    std::sort(perm.begin(), perm.end());
+    for (int i = 0; i < n1 + n2; ++i) EXPECT_EQ(perm[static_cast<std::size_t>(i)], i);
+  }
+}
+
+TEST(QuasiDefiniteLdl, DynamicRegularizationReplacesBadPivots) {
+  // diag(1, 0) with expected signs (+, -): the zero pivot becomes -delta.
+  Eigen::Matrix2d M;
+  M << 1.0, 0.0, 0.0, 0.0;
+  std::vector<int> start, rows;
+  std::vector<double> values;
+  ToUpperCsc(M, start, rows, values);
+  QuasiDefiniteLdl ldl;
+  ldl.Analyze(2, start, rows);
+  for (std::size_t p = 0; p < values.size(); ++p) {
+    ldl.values()[ldl.value_index(static_cast<int>(p))] = values[p];
+  }
+  EXPECT_EQ(ldl.Factor({1, -1}, 1e-13, 0.5), 1);
+  Eigen::VectorXd x = Eigen::Vector2d(2.0, 1.0);
+  ldl.Solve(x);
+  EXPECT_NEAR(x(0), 2.0, 1e-15);
+  EXPECT_NEAR(x(1), -2.0, 1e-15);  // 1 / (-0.5)
+}
+
+TEST(QuasiDefiniteLdl, RejectsBadPatterns) {
+  QuasiDefiniteLdl ldl;
+  // Column 1 misses its diagonal.
+  EXPECT_THROW(ldl.Analyze(2, {0, 1, 2}, {0, 0}), ApiError);
+  // Lower-triangle entry.
+  EXPECT_THROW(ldl.Analyze(2, {0, 2, 3}, {0, 1, 1}), ApiError);
+  // Inconsistent arrays.
+  EXPECT_THROW(ldl.Analyze(2, {0, 1}, {0}), ApiError);
+}
+
+}  // namespace
+}  // namespace corridor::socp

@@ -1,0 +1,420 @@
+#include "core/solver/socp.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <string>
+
+#include "core/common/error.h"
+#include "core/solver/cbf.h"
+#include "tests/core/solver/test_problems.h"
+
+// Counts every heap allocation of the test program, so that a test can check
+// that the interior-point iterations allocate nothing.
+namespace {
+std::atomic<long long> g_allocations{0};
+}  // namespace
+
+// The replacements pair malloc with free, which GCC cannot see through.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace corridor::socp {
+namespace {
+
+using testing::ConeViolation;
+using testing::KnownSolution;
+using testing::RandomDualInfeasible;
+using testing::RandomFeasible;
+using testing::RandomPrimalInfeasible;
+
+SparseMatrix Dense(const Eigen::MatrixXd& m) {
+  SparseMatrix s = m.sparseView();
+  s.makeCompressed();
+  return s;
+}
+
+// Residuals of the optimality conditions at a returned point.
+void ExpectKkt(const Problem& pr, const Result& r, double tol) {
+  EXPECT_LT((pr.A * r.x - pr.b).lpNorm<Eigen::Infinity>(), tol);
+  EXPECT_LT((pr.G * r.x + r.s - pr.h).lpNorm<Eigen::Infinity>(), tol);
+  EXPECT_LT((pr.c + pr.A.transpose() * r.y + pr.G.transpose() * r.z).lpNorm<Eigen::Infinity>(),
+            tol);
+  EXPECT_LT(ConeViolation(pr.cones, r.s), tol);
+  EXPECT_LT(ConeViolation(pr.cones, r.z), tol);
+  EXPECT_LT(std::abs(r.s.dot(r.z)), tol);
+}
+
+TEST(SocpStatus, NamesAreExact) {
+  EXPECT_STREQ(ToString(Status::kUnsolved), "unsolved");
+  EXPECT_STREQ(ToString(Status::kOptimal), "optimal");
+  EXPECT_STREQ(ToString(Status::kOptimalInaccurate), "optimal_inaccurate");
+  EXPECT_STREQ(ToString(Status::kPrimalInfeasible), "primal_infeasible");
+  EXPECT_STREQ(ToString(Status::kDualInfeasible), "dual_infeasible");
+  EXPECT_STREQ(ToString(Status::kPrimalInfeasibleInaccurate), "primal_infeasible_inaccurate");
+  EXPECT_STREQ(ToString(Status::kDualInfeasibleInaccurate), "dual_infeasible_inaccurate");
+  EXPECT_STREQ(ToString(Status::kMaxIterations), "max_iterations");
+  EXPECT_STREQ(ToString(Status::kNumericalError), "numerical_error");
+}
+
+TEST(SocpSolver, TextbookLp) {
+  // min -x1 - x2 s.t. x1 + 2 x2 <= 4, 3 x1 + x2 <= 6, x >= 0: x = (8/5, 6/5).
+  Problem pr;
+  pr.c = Eigen::Vector2d(-1.0, -1.0);
+  pr.A.resize(0, 2);
+  pr.b.resize(0);
+  Eigen::MatrixXd G(4, 2);
+  G << 1, 2, 3, 1, -1, 0, 0, -1;
+  pr.G = Dense(G);
+  pr.h = Eigen::Vector4d(4, 6, 0, 0);
+  pr.cones.nonnegative = 4;
+  const Result r = Solve(pr);
+  ASSERT_EQ(r.status, Status::kOptimal);
+  EXPECT_NEAR(r.x(0), 1.6, 1e-7);
+  EXPECT_NEAR(r.x(1), 1.2, 1e-7);
+  EXPECT_NEAR(r.objective, -2.8, 1e-8);
+  // Duals of the two active constraints: c + G'z = 0 gives z = (2/5, 1/5).
+  EXPECT_NEAR(r.z(0), 0.4, 1e-7);
+  EXPECT_NEAR(r.z(1), 0.2, 1e-7);
+  ExpectKkt(pr, r, 1e-7);
+}
+
+TEST(SocpSolver, LinearObjectiveOverBall) {
+  // min a'x s.t. ||x|| <= 1: x = -a/||a||, value -||a||. Written as
+  // s = (1, x) in Q^4, i.e. G = [0; -I], h = (1, 0, 0, 0), plus x1 = x2 / 2.
+  const Eigen::Vector3d a(1.0, -2.0, 0.5);
+  Problem pr;
+  pr.c = a;
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(4, 3);
+  G.bottomRows(3) = -Eigen::Matrix3d::Identity();
+  pr.G = Dense(G);
+  pr.h = Eigen::Vector4d(1, 0, 0, 0);
+  pr.cones.second_order = {4};
+  pr.A.resize(0, 3);
+  pr.b.resize(0);
+  Result r = Solve(pr);
+  ASSERT_EQ(r.status, Status::kOptimal);
+  EXPECT_NEAR(r.objective, -a.norm(), 1e-8);
+  EXPECT_LT((r.x + a / a.norm()).norm(), 1e-6);
+  ExpectKkt(pr, r, 1e-7);
+
+  // With the equality x1 = x2 / 2 the optimum is the minimum of a'x on the
+  // unit circle of the plane spanned by (1, 2, 0)/sqrt5 and (0, 0, 1).
+  pr.A = Dense((Eigen::MatrixXd(1, 3) << 1.0, -0.5, 0.0).finished());
+  pr.b = Eigen::VectorXd::Zero(1);
+  r = Solve(pr);
+  ASSERT_EQ(r.status, Status::kOptimal);
+  const Eigen::Vector3d u1 = Eigen::Vector3d(1, 2, 0) / std::sqrt(5.0);
+  const Eigen::Vector3d u2(0, 0, 1);
+  const double expected = -std::hypot(a.dot(u1), a.dot(u2));
+  EXPECT_NEAR(r.objective, expected, 1e-8);
+  ExpectKkt(pr, r, 1e-7);
+}
+
+TEST(SocpSolver, SmallestEnclosingCircleIsAnalytic) {
+  // min t s.t. ||p_i - c|| <= t for three points of an equilateral triangle
+  // with circumradius 2 centered at (1, -1): t = 2, c = (1, -1).
+  Problem pr;
+  pr.c = Eigen::Vector3d(0, 0, 1);  // variables (c_x, c_y, t)
+  std::vector<Eigen::Triplet<double, int>> g;
+  pr.h.setZero(9);
+  for (int i = 0; i < 3; ++i) {
+    const double angle = 2.0 * M_PI * i / 3.0 + 0.3;
+    const double px = 1.0 + 2.0 * std::cos(angle), py = -1.0 + 2.0 * std::sin(angle);
+    // s = (t, p - c) in Q^3: -G x = (t, -c), h = (0, p).
+    g.emplace_back(3 * i, 2, -1.0);
+    g.emplace_back(3 * i + 1, 0, 1.0);
+    g.emplace_back(3 * i + 2, 1, 1.0);
+    pr.h(3 * i + 1) = px;
+    pr.h(3 * i + 2) = py;
+  }
+  pr.G.resize(9, 3);
+  pr.G.setFromTriplets(g.begin(), g.end());
+  pr.A.resize(0, 3);
+  pr.b.resize(0);
+  pr.cones.second_order = {3, 3, 3};
+  const Result r = Solve(pr);
+  ASSERT_EQ(r.status, Status::kOptimal);
+  EXPECT_NEAR(r.x(2), 2.0, 1e-7);
+  EXPECT_NEAR(r.x(0), 1.0, 1e-6);
+  EXPECT_NEAR(r.x(1), -1.0, 1e-6);
+}
+
+struct RandomCase {
+  int n, p;
+  Cones cones;
+};
+
+std::vector<RandomCase> RandomCases() {
+  return {
+      {5, 2, {6, {}}},
+      {8, 3, {4, {3, 3}}},
+      {12, 4, {5, {4, 1, 6}}},
+      {20, 5, {10, {3, 5, 8, 2}}},
+      {30, 0, {12, {3, 3, 3, 7, 40}}},
+  };
+}
+
+TEST(SocpSolver, RandomFeasibleProblemsReachTheConstructedOptimum) {
+  unsigned seed = 1;
+  for (const auto& rc : RandomCases()) {
+    for (int trial = 0; trial < 3; ++trial, ++seed) {
+      const KnownSolution k = RandomFeasible(rc.n, rc.p, rc.cones, seed, seed + 100);
+      const Result r = Solve(k.problem);
+      ASSERT_EQ(r.status, Status::kOptimal) << "case n=" << rc.n << " seed " << seed;
+      EXPECT_NEAR(r.objective, k.optimal_value, 1e-6 * (1.0 + std::abs(k.optimal_value)))
+          << "seed " << seed;
+      ExpectKkt(k.problem, r, 1e-6);
+    }
+  }
+}
+
+TEST(SocpSolver, ExpandedConeRepresentationAgreesWithDense) {
+  // The cone of dimension 40 uses the sparse expansion by default (limit 32);
+  // lowering the limit expands every cone, raising it makes all dense. All
+  // three must reach the constructed optimum.
+  const KnownSolution k = RandomFeasible(30, 3, Cones{6, {3, 40, 12}}, 77, 78);
+  Settings all_dense;
+  all_dense.dense_cone_max_dimension = 64;
+  Settings all_expanded;
+  all_expanded.dense_cone_max_dimension = 2;
+  for (const Settings& st : {Settings{}, all_dense, all_expanded}) {
+    const Result r = Solve(k.problem, st);
+    ASSERT_EQ(r.status, Status::kOptimal) << "limit " << st.dense_cone_max_dimension;
+    EXPECT_NEAR(r.objective, k.optimal_value, 1e-6 * (1.0 + std::abs(k.optimal_value)));
+    ExpectKkt(k.problem, r, 1e-6);
+  }
+  // A suite problem whose rotated epigraph cone (dimension 85) is expanded by
+  // default gives the same optimum with a dense block.
+  const StandardFormProgram p =
+      ToStandardForm(ReadCbfFile(CORRIDOR_SHARED_DIR "/socp-suite/mm-QPCBLEND.cbf"));
+  Settings dense_suite;
+  dense_suite.dense_cone_max_dimension = 128;
+  const Result expanded = Solve(p.problem);
+  const Result dense = Solve(p.problem, dense_suite);
+  ASSERT_EQ(expanded.status, Status::kOptimal);
+  ASSERT_EQ(dense.status, Status::kOptimal);
+  EXPECT_NEAR(expanded.objective, dense.objective, 1e-7 * std::abs(dense.objective));
+}
+
+TEST(SocpSolver, PrimalInfeasibleProblemsGiveACertificate) {
+  unsigned seed = 500;
+  for (const auto& rc : RandomCases()) {
+    const Problem pr = RandomPrimalInfeasible(rc.n, std::max(rc.p, 1), rc.cones, seed++);
+    const Result r = Solve(pr);
+    ASSERT_EQ(r.status, Status::kPrimalInfeasible) << "n=" << rc.n << " got " << ToString(r.status);
+    EXPECT_NEAR(pr.b.dot(r.y) + pr.h.dot(r.z), -1.0, 1e-9);
+    EXPECT_LT((pr.A.transpose() * r.y + pr.G.transpose() * r.z).lpNorm<Eigen::Infinity>(), 1e-7);
+    EXPECT_LT(ConeViolation(pr.cones, r.z), 1e-9);
+    EXPECT_TRUE(std::isinf(r.objective) && r.objective > 0);
+  }
+}
+
+TEST(SocpSolver, DualInfeasibleProblemsGiveACertificate) {
+  unsigned seed = 900;
+  for (const auto& rc : RandomCases()) {
+    const Problem pr = RandomDualInfeasible(rc.n, rc.p, rc.cones, seed++);
+    const Result r = Solve(pr);
+    ASSERT_EQ(r.status, Status::kDualInfeasible) << "n=" << rc.n << " got " << ToString(r.status);
+    EXPECT_NEAR(pr.c.dot(r.x), -1.0, 1e-9);
+    EXPECT_LT((pr.A * r.x).lpNorm<Eigen::Infinity>(), 1e-7);
+    EXPECT_LT((pr.G * r.x + r.s).lpNorm<Eigen::Infinity>(), 1e-7);
+    EXPECT_LT(ConeViolation(pr.cones, r.s), 1e-9);
+    EXPECT_TRUE(std::isinf(r.objective) && r.objective < 0);
+  }
+}
+
+TEST(SocpSolver, UpdateDataEqualsAFreshSolve) {
+  const Cones cones{8, {3, 4, 8}};
+  const KnownSolution first = RandomFeasible(25, 4, cones, 42, 1);
+  const KnownSolution second = RandomFeasible(25, 4, cones, 42, 2);  // same pattern
+  ASSERT_EQ(first.problem.G.nonZeros(), second.problem.G.nonZeros());
+  Solver solver(first.problem);
+  const Result r1 = solver.Solve();
+  ASSERT_EQ(r1.status, Status::kOptimal);
+  EXPECT_NEAR(r1.objective, first.optimal_value, 1e-6 * (1 + std::abs(first.optimal_value)));
+  const Problem& q = second.problem;
+  solver.UpdateData(q.c, q.A, q.b, q.G, q.h);
+  const Result r2 = solver.Solve();
+  const Result fresh = Solve(q);
+  ASSERT_EQ(r2.status, Status::kOptimal);
+  ASSERT_EQ(fresh.status, Status::kOptimal);
+  EXPECT_EQ(r2.iterations, fresh.iterations);
+  EXPECT_NEAR(r2.objective, fresh.objective, 1e-12 * (1 + std::abs(fresh.objective)));
+  EXPECT_LT((r2.x - fresh.x).lpNorm<Eigen::Infinity>(), 1e-10);
+  EXPECT_NEAR(r2.objective, second.optimal_value, 1e-6 * (1 + std::abs(second.optimal_value)));
+  // Going back reproduces the first solve.
+  solver.UpdateData(first.problem.c, first.problem.A, first.problem.b, first.problem.G,
+                    first.problem.h);
+  EXPECT_NEAR(solver.Solve().objective, r1.objective, 1e-12 * (1 + std::abs(r1.objective)));
+}
+
+TEST(SocpSolver, UpdateDataRejectsAnotherPattern) {
+  const Cones cones{4, {3}};
+  const KnownSolution k = RandomFeasible(6, 2, cones, 3, 4);
+  Solver solver(k.problem);
+  const KnownSolution other = RandomFeasible(6, 2, cones, 99, 4);  // different pattern
+  const Problem& q = other.problem;
+  EXPECT_THROW(solver.UpdateData(q.c, q.A, q.b, k.problem.G, q.h), ApiError);
+  EXPECT_THROW(solver.UpdateData(q.c, k.problem.A, q.b, q.G, q.h), ApiError);
+  EXPECT_THROW(solver.UpdateData(Eigen::VectorXd::Zero(5), k.problem.A, k.problem.b, k.problem.G,
+                                 k.problem.h),
+               ApiError);
+  // The solver still works with its old data.
+  EXPECT_EQ(solver.Solve().status, Status::kOptimal);
+}
+
+TEST(SocpSolver, IterationsAllocateNoHeapMemory) {
+  // Solve() allocates only for its result: the count does not depend on the
+  // number of iterations run.
+  const KnownSolution k = RandomFeasible(40, 5, Cones{10, {3, 8, 8, 5}}, 11, 12);
+  auto allocations = [&](int iterations) {
+    Settings st;
+    st.max_iterations = iterations;
+    Solver solver(k.problem, st);
+    const long long before = g_allocations.load();
+    const Result r = solver.Solve();
+    const long long count = g_allocations.load() - before;
+    EXPECT_EQ(r.iterations, iterations);
+    return count;
+  };
+  const long long few = allocations(1);
+  const long long many = allocations(4);
+  EXPECT_EQ(few, many);
+  EXPECT_LE(many, 16);
+}
+
+TEST(SocpSolver, IterationLimitIsReported) {
+  const KnownSolution k = RandomFeasible(20, 3, Cones{6, {4, 4}}, 5, 6);
+  Settings st;
+  st.max_iterations = 2;
+  const Result r = Solve(k.problem, st);
+  EXPECT_EQ(r.status, Status::kMaxIterations);
+  EXPECT_EQ(r.iterations, 2);
+}
+
+TEST(SocpSettings, ValidateNamesTheBadSetting) {
+  auto expect_bad = [](Settings st, const std::string& name) {
+    try {
+      st.Validate();
+      ADD_FAILURE() << name << " accepted";
+    } catch (const ApiError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  };
+  Settings st;
+  EXPECT_NO_THROW(st.Validate());
+  st = {};
+  st.feasibility_tolerance = 0.0;
+  expect_bad(st, "feasibility_tolerance");
+  st = {};
+  st.relative_gap_tolerance = -1.0;
+  expect_bad(st, "relative_gap_tolerance");
+  st = {};
+  st.max_iterations = -1;
+  expect_bad(st, "max_iterations");
+  st = {};
+  st.step_fraction = 1.0;
+  expect_bad(st, "step_fraction");
+  st = {};
+  st.static_regularization = -1e-9;
+  expect_bad(st, "static_regularization");
+  st = {};
+  st.dynamic_regularization_delta = std::nan("");
+  expect_bad(st, "dynamic_regularization_delta");
+  st = {};
+  st.refinement_steps = -2;
+  expect_bad(st, "refinement_steps");
+  st = {};
+  st.equilibration_iterations = -1;
+  expect_bad(st, "equilibration_iterations");
+  st = {};
+  st.dense_cone_max_dimension = 0;
+  expect_bad(st, "dense_cone_max_dimension");
+  // The solver validates its settings.
+  const KnownSolution k = RandomFeasible(4, 1, Cones{4, {}}, 1, 2);
+  Settings bad;
+  bad.max_iterations = -5;
+  EXPECT_THROW(Solver(k.problem, bad), ApiError);
+}
+
+TEST(SocpProblem, ValidateRejectsInconsistentDimensions) {
+  const KnownSolution k = RandomFeasible(6, 2, Cones{3, {3}}, 1, 2);
+  EXPECT_NO_THROW(k.problem.Validate());
+  Problem p = k.problem;
+  p.c = Eigen::VectorXd::Zero(5);
+  EXPECT_THROW(p.Validate(), ApiError);
+  p = k.problem;
+  p.h = Eigen::VectorXd::Zero(2);
+  EXPECT_THROW(p.Validate(), ApiError);
+  p = k.problem;
+  p.cones.second_order = {4};
+  EXPECT_THROW(p.Validate(), ApiError);
+  p = k.problem;
+  p.cones.second_order = {0, 3};
+  p.cones.nonnegative = 3;
+  EXPECT_THROW(p.Validate(), ApiError);
+  p = k.problem;
+  p.b(0) = std::nan("");
+  EXPECT_THROW(p.Validate(), ApiError);
+  EXPECT_THROW(Solver{p}, ApiError);
+}
+
+// The shared external suite, solved at default settings. Tolerances are
+// relative: 1e-6 where the reference has at least 7 significant digits, and
+// the rounding of the reference (half a unit of its last digit, rounded up)
+// otherwise.
+struct SuiteCase {
+  const char* file;
+  double reference;
+  double relative_tolerance;
+};
+
+class SocpSuite : public ::testing::TestWithParam<SuiteCase> {};
+
+TEST_P(SocpSuite, ReachesTheReferenceValue) {
+  const SuiteCase& c = GetParam();
+  const std::string path = std::string(CORRIDOR_SHARED_DIR "/socp-suite/") + c.file;
+  const StandardFormProgram program = ToStandardForm(ReadCbfFile(path));
+  Solver solver(program.problem);
+  const Result r = solver.Solve();
+  ASSERT_EQ(r.status, Status::kOptimal) << c.file << ": " << ToString(r.status);
+  const double objective = program.objective_sign * r.objective;
+  EXPECT_NEAR(objective, c.reference, c.relative_tolerance * std::abs(c.reference)) << c.file;
+  EXPECT_LE(r.primal_residual, 1e-8);
+  EXPECT_LE(r.dual_residual, 1e-8);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedSuite, SocpSuite,
+                         ::testing::Values(SuiteCase{"dimacs-nb.cbf", -0.05070309, 1e-6},
+                                           SuiteCase{"dimacs-qssp30.cbf", -6.496675, 1e-6},
+                                           SuiteCase{"dimacs-nql30.cbf", -0.9460, 6e-5},
+                                           SuiteCase{"mm-HS21.cbf", -99.96, 1e-6},
+                                           SuiteCase{"mm-HS35.cbf", 0.1111111, 1e-6},
+                                           SuiteCase{"mm-HS118.cbf", 664.82045, 1e-6},
+                                           SuiteCase{"mm-QAFIRO.cbf", -1.5907818, 1e-6},
+                                           SuiteCase{"mm-CVXQP1_S.cbf", 11590.718, 1e-6},
+                                           SuiteCase{"mm-DUAL1.cbf", 0.0350130, 2e-6},
+                                           SuiteCase{"mm-QPCBLEND.cbf", -0.0078425, 1e-5}),
+                         [](const ::testing::TestParamInfo<SuiteCase>& param_info) {
+                           std::string name = param_info.param.file;
+                           name = name.substr(0, name.size() - 4);
+                           for (char& ch : name) {
+                             if (ch == '-') ch = '_';
+                           }
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace corridor::socp

@@ -1,0 +1,159 @@
+#include "reports/store_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "core/common/error.h"
+#include "core/h5/h5.h"
+#include "tests/reports/store_fixture.h"
+
+namespace corridor::reports {
+namespace {
+
+using testing::FixtureOptions;
+using testing::ScratchDir;
+using testing::WriteFixtureStore;
+
+// The InputError that reading the store throws, or a failure.
+InputError ReadError(const std::string& path) {
+  try {
+    read_store(path);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "reading " << path << " did not throw InputError";
+  return InputError("", 0, "", "");
+}
+
+TEST(StoreReader, LoadsEverySchemaPart) {
+  ScratchDir dir;
+  WriteFixtureStore(dir / "c.h5");
+  ReadOptions options;
+  options.trajectories = true;
+  const Store s = read_store(dir / "c.h5", options);
+  EXPECT_EQ(s.trials(), 400u);
+  EXPECT_EQ(s.failed(), 7u);
+  EXPECT_EQ(s.corridor_version, "0.1.0-fixture");
+  EXPECT_EQ(s.seed, 20261212);
+  EXPECT_EQ(s.trials_planned, 400);
+  EXPECT_EQ(s.guidance, "online");
+  ASSERT_TRUE(s.complete.has_value());
+  EXPECT_TRUE(*s.complete);
+  EXPECT_EQ(s.limit("heat_rate"), 1.5e6);
+  EXPECT_EQ(s.limit("dynamic_pressure"), 18000.0);
+  EXPECT_EQ(s.limit("normal_load"), 2.5);
+  EXPECT_EQ(s.target_latitude_deg, 35.0);
+  EXPECT_EQ(s.target_longitude_deg, 100.0);
+  EXPECT_EQ(s.inputs.size(), 4u);
+  ASSERT_NE(s.find("inputs/density"), nullptr);
+  EXPECT_EQ(s.find("inputs/density")->values.size(), 400u);
+  ASSERT_NE(s.find("solver_calls"), nullptr);  // int32 read as double
+  EXPECT_EQ(s.find("solver_calls")->units, "");
+  EXPECT_EQ(s.find("miss_distance_m")->units, "m");
+  ASSERT_TRUE(s.cycles.has_value());
+  EXPECT_EQ(s.cycles->rows, 360u);
+  ASSERT_NE(s.cycles->find("tracking_solve_s"), nullptr);
+  EXPECT_EQ(s.cycles->text.size(), 2u);
+  EXPECT_EQ(s.trajectory_trials.size(), 20u);
+  ASSERT_EQ(s.trajectories.size(), 20u);
+  EXPECT_EQ(s.trajectories[0].time_s.size(), 61u);
+  EXPECT_EQ(s.trajectories[0].heat_rate_W_m2.size(), 61u);
+  EXPECT_EQ(s.failure_reason[13].substr(0, 18), "integrator failure");
+}
+
+TEST(StoreReader, TrajectoriesAreListedButNotLoadedByDefault) {
+  ScratchDir dir;
+  WriteFixtureStore(dir / "c.h5");
+  const Store s = read_store(dir / "c.h5");
+  EXPECT_EQ(s.trajectory_trials.size(), 20u);
+  EXPECT_TRUE(s.trajectories.empty());
+  ReadOptions few;
+  few.trajectories = true;
+  few.max_trajectories = 5;
+  EXPECT_EQ(read_store(dir / "c.h5", few).trajectories.size(), 5u);
+}
+
+TEST(StoreReader, OptionalPartsMayBeAbsent) {
+  ScratchDir dir;
+  FixtureOptions o;
+  o.cycles = false;
+  o.trajectories = false;
+  o.drop_columns = {"miss_distance_m", "inputs/cd"};
+  o.drop_attributes = {"limit_heat_rate_W_m2", "target_latitude_deg", "complete", "guidance"};
+  WriteFixtureStore(dir / "c.h5", o);
+  const Store s = read_store(dir / "c.h5");
+  EXPECT_FALSE(s.cycles.has_value());
+  EXPECT_TRUE(s.trajectory_trials.empty());
+  EXPECT_EQ(s.find("miss_distance_m"), nullptr);
+  EXPECT_EQ(s.inputs.size(), 3u);
+  EXPECT_TRUE(std::isnan(s.limit("heat_rate")));
+  EXPECT_TRUE(std::isnan(s.target_latitude_deg));
+  EXPECT_FALSE(s.complete.has_value());
+}
+
+TEST(StoreReader, MissingOrNonHdf5FilesAreInputErrors) {
+  ScratchDir dir;
+  EXPECT_THROW(read_store(dir / "absent.h5"), InputError);
+  { std::ofstream(dir / "text.h5") << "not an HDF5 file\n"; }
+  EXPECT_THROW(read_store(dir / "text.h5"), InputError);
+}
+
+TEST(StoreReader, MissingRequiredColumnNamesIt) {
+  for (const char* column : kRequiredTrialColumns) {
+    ScratchDir dir;
+    FixtureOptions o;
+    o.cycles = o.trajectories = false;
+    o.drop_columns = {column};
+    WriteFixtureStore(dir / "c.h5", o);
+    const InputError e = ReadError(dir / "c.h5");
+    EXPECT_EQ(e.field(), std::string("/trials/") + column);
+    EXPECT_EQ(e.source(), dir / "c.h5");
+    EXPECT_NE(std::string(e.what()).find("expected"), std::string::npos) << e.what();
+  }
+}
+
+TEST(StoreReader, MissingRequiredAttributeNamesIt) {
+  for (const char* attribute : kRequiredRootAttributes) {
+    ScratchDir dir;
+    FixtureOptions o;
+    o.cycles = o.trajectories = false;
+    o.drop_attributes = {attribute};
+    WriteFixtureStore(dir / "c.h5", o);
+    EXPECT_EQ(ReadError(dir / "c.h5").field(), std::string("/@") + attribute);
+  }
+}
+
+TEST(StoreReader, ColumnsOfUnequalLengthAreInputErrors) {
+  ScratchDir dir;
+  FixtureOptions o;
+  o.cycles = o.trajectories = false;
+  o.short_column = "peak_heat_rate_W_m2";
+  WriteFixtureStore(dir / "c.h5", o);
+  const InputError e = ReadError(dir / "c.h5");
+  EXPECT_EQ(e.field(), "/trials/peak_heat_rate_W_m2");
+  EXPECT_NE(std::string(e.what()).find("400 rows"), std::string::npos) << e.what();
+}
+
+TEST(StoreReader, WrongTypeOfRequiredColumnIsAnInputError) {
+  ScratchDir dir;
+  {
+    h5::File f = h5::File::Create(dir / "c.h5");
+    for (const char* a : {"corridor_version", "created_utc", "config_yaml"}) f.SetAttribute(a, "x");
+    f.SetAttribute("seed", std::int64_t{1});
+    f.SetAttribute("trials_planned", std::int64_t{1});
+    f.WriteDataset<std::int64_t>("/trials/trial_index", std::vector<std::int64_t>{0});
+    f.WriteDataset<std::int32_t>("/trials/status", std::vector<std::int32_t>{0});
+    f.WriteDataset<std::string>("/trials/failure_reason", std::vector<std::string>{""});
+    f.WriteDataset<std::string>("/trials/margin_heat_rate", std::vector<std::string>{"big"});
+    f.WriteDataset<double>("/trials/margin_dynamic_pressure", std::vector<double>{0.1});
+    f.WriteDataset<double>("/trials/margin_normal_load", std::vector<double>{0.1});
+    f.Close();
+  }
+  EXPECT_EQ(ReadError(dir / "c.h5").field(), "/trials/margin_heat_rate");
+}
+
+}  // namespace
+}  // namespace corridor::reports
