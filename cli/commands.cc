@@ -21,6 +21,8 @@ int Main(int argc, char** argv) {
   RegisterOptimize(app, action);
   RegisterSimulate(app, action);
   RegisterSocp(app, action);
+  RegisterRun(app, action);
+  RegisterRerun(app, action);
   RegisterReport(app, action);
   RegisterCheck(app, action);
   RegisterCompare(app, action);

@@ -24,6 +24,8 @@ using Action = std::function<int()>;
 void RegisterSimulate(CLI::App& app, Action& action);
 void RegisterOptimize(CLI::App& app, Action& action);
 void RegisterSocp(CLI::App& app, Action& action);
+void RegisterRun(CLI::App& app, Action& action);
+void RegisterRerun(CLI::App& app, Action& action);
 void RegisterReport(CLI::App& app, Action& action);
 void RegisterCheck(CLI::App& app, Action& action);
 void RegisterCompare(CLI::App& app, Action& action);

@@ -1,0 +1,108 @@
+// corridor run: fly a Monte Carlo campaign into an HDF5 store.
+#include <fmt/format.h>
+
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "cli/commands.h"
+#include "core/common/error.h"
+#include "montecarlo/campaign.h"
+#include "montecarlo/mpi_runner.h"
+#include "montecarlo/runner.h"
+
+namespace corridor::cli {
+namespace {
+
+// The signal that asked the run to stop (0: none). A second signal of either
+// kind ends the process at once (the default action); the store stays
+// readable and --resume recovers every committed trial.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void OnStopSignal(int signal_number) {
+  g_stop_signal = signal_number;
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+struct RunArgs {
+  std::string campaign_path;
+  std::optional<long long> trials;
+  int threads = 0;
+  std::string out_path;
+  bool resume = false;
+  double checkpoint_s = 10.0;
+  bool quiet = false;
+};
+
+int RunRun(const RunArgs& args) {
+  const montecarlo::CampaignConfig config = montecarlo::LoadCampaign(args.campaign_path);
+  if (args.trials && *args.trials < 1) {
+    throw InputError("command line", 0, "--trials", "a positive number of trials");
+  }
+  if (args.threads < 0) throw InputError("command line", 0, "--threads", "a positive thread count");
+  if (!(args.checkpoint_s >= 0.0)) {
+    throw InputError("command line", 0, "--checkpoint-s", "a non-negative number of seconds");
+  }
+  montecarlo::RunOptions options;
+  options.out_path = args.out_path;
+  if (options.out_path.empty()) {
+    // Default: <campaign file name>.h5 in the current directory.
+    options.out_path = std::filesystem::path(args.campaign_path).stem().string() + ".h5";
+  }
+  options.resume = args.resume;
+  options.threads = args.threads;
+  if (args.trials) options.trials = *args.trials;
+  options.checkpoint_interval_s = args.checkpoint_s;
+  options.progress = !args.quiet;
+  options.stop = &g_stop_signal;
+
+  g_stop_signal = 0;
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
+  const montecarlo::DistributedResult r = montecarlo::RunDistributed(config, options);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!r.report) return r.exit_code_hint;  // an MPI rank other than 0
+
+  if (r.result.nothing_to_do) {
+    std::cout << fmt::format("campaign complete already: {} of {} trials stored in {}\n",
+                             r.result.trials_stored, r.result.trials_planned, options.out_path);
+    return kExitOk;
+  }
+  std::cout << fmt::format("store            {}\n", options.out_path);
+  std::cout << fmt::format("trials           {} of {} stored ({} flown now, {} failed)\n",
+                           r.result.trials_stored, r.result.trials_planned, r.result.trials_flown,
+                           r.result.failed);
+  std::cout << fmt::format("wall time        {:.2f} s on {} thread(s) x {} rank(s)\n",
+                           r.result.wall_time_s, r.result.threads, r.ranks);
+  if (r.result.complete) return kExitOk;
+  const int signal_number = g_stop_signal;
+  std::cout << fmt::format(
+      "stopped          {}; continue with: corridor run {} --out {} --resume\n",
+      signal_number == SIGTERM ? "by SIGTERM" : "by SIGINT", args.campaign_path, options.out_path);
+  return signal_number == SIGTERM ? 128 + SIGTERM : 128 + SIGINT;
+}
+
+}  // namespace
+
+void RegisterRun(CLI::App& app, Action& action) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Run a Monte Carlo campaign (parallel trials) into a crash-safe HDF5 store");
+  cmd->add_option("campaign", args->campaign_path, "Campaign file (YAML)")->required();
+  cmd->add_option("--trials", args->trials, "Number of trials (overrides the campaign's)");
+  cmd->add_option("--threads", args->threads, "Worker threads (default: every core)");
+  cmd->add_option("--out", args->out_path,
+                  "The HDF5 store (default: <campaign name>.h5 in the current directory)");
+  cmd->add_flag("--resume", args->resume,
+                "Continue the stopped campaign stored at --out (same campaign file)");
+  cmd->add_option("--checkpoint-s", args->checkpoint_s,
+                  "Least seconds between two store checkpoints (default 10)");
+  cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
+  cmd->callback([args, &action]() { action = [args]() { return RunRun(*args); }; });
+}
+
+}  // namespace corridor::cli

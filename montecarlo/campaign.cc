@@ -1,0 +1,232 @@
+#include "montecarlo/campaign.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/common/error.h"
+
+namespace corridor::montecarlo {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", fmt::format("cannot open the {} for reading", what));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+RetentionPolicy ParseRetention(const ConfigNode& node) {
+  RetentionPolicy p;
+  if (node.IsScalar()) {
+    const std::string mode = node.AsString();
+    if (mode == "all") {
+      p.mode = RetentionPolicy::Mode::kAll;
+    } else if (mode == "none") {
+      p.mode = RetentionPolicy::Mode::kNone;
+    } else if (mode == "failures") {
+      p.mode = RetentionPolicy::Mode::kFailures;
+    } else {
+      node.Fail("one of all, none, failures, {every: K} or {worst: N, metric: NAME}");
+    }
+    return p;
+  }
+  if (!node.IsMap())
+    node.Fail("one of all, none, failures, {every: K} or {worst: N, metric: NAME}");
+  if (node.Has("every")) {
+    node.ExpectOnly({"every"});
+    p.mode = RetentionPolicy::Mode::kEvery;
+    p.every = node.GetIntIn("every", 1, 1000000000);
+    return p;
+  }
+  if (node.Has("worst")) {
+    node.ExpectOnly({"worst", "metric"});
+    p.mode = RetentionPolicy::Mode::kWorst;
+    p.worst = node.GetIntIn("worst", 1, 1000000);
+    p.metric = node.GetEnum("metric", WorstMetricNames());
+    return p;
+  }
+  node.Fail("a mapping with 'every: K' or 'worst: N' and 'metric: NAME'");
+}
+
+mission::Target ParseTarget(const ConfigNode& node, const mission::Target& defaults) {
+  node.ExpectOnly(
+      {"altitude_m", "longitude_deg", "latitude_deg", "flight_path_deg", "heading_deg"});
+  mission::Target t;
+  t.altitude_m = node.GetDoubleIn("altitude_m", 0.0, 1.0e6, defaults.altitude_m);
+  t.longitude_deg = node.GetDoubleIn("longitude_deg", -360.0, 360.0, defaults.longitude_deg);
+  t.latitude_deg = node.GetDoubleIn("latitude_deg", -90.0, 90.0, defaults.latitude_deg);
+  t.flight_path_deg = node.GetDoubleIn("flight_path_deg", -89.0, 89.0, defaults.flight_path_deg);
+  t.heading_deg = node.GetDoubleIn("heading_deg", -360.0, 360.0, defaults.heading_deg);
+  return t;
+}
+
+guidance::MissionChange ParseMissionChange(const ConfigNode& node, const mission::Mission& m) {
+  node.ExpectOnly({"name", "time_s", "target"});
+  guidance::MissionChange c;
+  c.name = node.GetString("name", "mission-change");
+  c.time_s = node.GetDoubleIn("time_s", 0.0, m.flight_time_s);
+  c.target = ParseTarget(node.Child("target"), m.target);
+  return c;
+}
+
+}  // namespace
+
+bool RetentionPolicy::MayRetain(std::int64_t trial_index, guidance::TrialStatus status) const {
+  switch (mode) {
+    case Mode::kAll:
+      return true;
+    case Mode::kNone:
+      return false;
+    case Mode::kFailures:
+      return status != guidance::TrialStatus::kOk;
+    case Mode::kEvery:
+      return trial_index % every == 0;
+    case Mode::kWorst:
+      return true;
+  }
+  return false;
+}
+
+std::string RetentionPolicy::Describe() const {
+  switch (mode) {
+    case Mode::kAll:
+      return "all";
+    case Mode::kNone:
+      return "none";
+    case Mode::kFailures:
+      return "failures";
+    case Mode::kEvery:
+      return fmt::format("every {}th trial", every);
+    case Mode::kWorst:
+      return fmt::format("the {} worst by {}", worst, metric);
+  }
+  return "none";
+}
+
+const std::vector<std::string>& WorstMetricNames() {
+  static const std::vector<std::string> names = {
+      "miss_distance_m",         "peak_heat_rate_W_m2", "peak_dynamic_pressure_Pa",
+      "peak_normal_load_g",      "heat_load_J_m2",      "margin_heat_rate",
+      "margin_dynamic_pressure", "margin_normal_load",  "margin_min"};
+  return names;
+}
+
+bool LargerIsWorse(const std::string& metric) { return metric.rfind("margin_", 0) != 0; }
+
+CampaignConfig LoadCampaign(const std::string& path) {
+  const std::string text = ReadText(path, "campaign file");
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  return ParseCampaign(text, path, dir.string());
+}
+
+CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
+                             const std::string& base_dir,
+                             const std::optional<std::string>& mission_text) {
+  const ConfigNode root = ConfigNode::LoadString(text, source);
+  root.ExpectOnly({"name", "description", "mission", "guidance", "trials", "seed", "dispersions",
+                   "retention", "mission_change"});
+  CampaignConfig c;
+  c.source = source;
+  c.text = text;
+
+  const std::string mission_entry = root.GetString("mission");
+  if (mission_text) {
+    c.mission = mission::ParseMission(
+        ConfigNode::LoadString(*mission_text, source + ":mission_yaml"), *mission_text);
+  } else {
+    fs::path p(mission_entry);
+    if (p.is_relative()) p = fs::path(base_dir) / p;
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) {
+      throw InputError(source, root.Child("mission").line(), "mission",
+                       fmt::format("a mission file, relative to the campaign file ('{}' does not "
+                                   "exist)",
+                                   p.string()));
+    }
+    c.mission = mission::LoadMission(p.string());
+  }
+
+  const ConfigNode g = root.Child("guidance");
+  g.ExpectMap();
+  c.guidance_mode = g.GetEnum("mode", {"open-loop", "offline", "online"});
+  if (c.guidance_mode == "open-loop") {
+    g.ExpectOnly({"mode", "bank_deg"});
+    c.bank_deg = g.GetDoubleIn("bank_deg", -180.0, 180.0);
+  }
+  c.guidance_node = g;
+
+  c.trials = root.GetIntIn("trials", 1, 1000000000);
+  const long long seed = root.GetInt("seed");
+  if (seed < 0) root.FailAt("seed", "a non-negative integer");
+  c.seed = static_cast<std::uint64_t>(seed);
+  if (root.Has("dispersions"))
+    c.dispersions = dispersions::ParseDispersionSet(root.Child("dispersions"));
+  if (root.Has("retention")) {
+    c.retention = ParseRetention(root.Child("retention"));
+  } else {
+    c.retention.mode = RetentionPolicy::Mode::kFailures;
+  }
+  if (root.Has("mission_change")) {
+    c.mission_change = ParseMissionChange(root.Child("mission_change"), c.mission);
+  }
+  return c;
+}
+
+std::unique_ptr<guidance::Guidance> MakeGuidance(const CampaignConfig& config,
+                                                 const mission::Mission& mission) {
+  if (config.guidance_mode == "open-loop") {
+    if (!config.bank_deg) {
+      throw InputError(config.source, 0, "guidance.bank_deg",
+                       "open-loop guidance needs a constant bank angle");
+    }
+    auto model = std::make_shared<const models::EntryModel>(mission.model);
+    return std::make_unique<guidance::OpenLoopGuidance>(
+        mission, std::move(model), plant::BankCommand::Constant(*config.bank_deg));
+  }
+  const int line = config.guidance_node ? config.guidance_node->Child("mode").line() : 0;
+  throw InputError(config.source, line, "guidance.mode",
+                   fmt::format("guidance mode '{}' is not available in this build (open-loop is)",
+                               config.guidance_mode));
+}
+
+guidance::TrialSetup MakeTrialSetup(const CampaignConfig& config,
+                                    const dispersions::TrialInputs& inputs) {
+  guidance::TrialSetup s;
+  const dispersions::StateDelta d = inputs.InitialStateDelta();
+  s.initial_state = config.mission.entry;
+  s.initial_state.altitude_m += d.altitude_m;
+  s.initial_state.longitude_deg += d.longitude_deg;
+  s.initial_state.latitude_deg += d.latitude_deg;
+  s.initial_state.speed_m_s += d.speed_m_s;
+  s.initial_state.flight_path_deg += d.flight_path_deg;
+  s.initial_state.heading_deg += d.heading_deg;
+  s.environment.density_multiplier = inputs.DensityMultiplier();
+  s.environment.lift_multiplier = inputs.LiftMultiplier();
+  s.environment.drag_multiplier = inputs.DragMultiplier();
+  if (inputs.density_profile) {
+    s.environment.density_profile_altitude_m = inputs.density_profile->altitude_m;
+    s.environment.density_profile_multiplier = inputs.density_profile->multiplier;
+  }
+  if (!inputs.navigation.empty()) {
+    const dispersions::NavigationErrorModel nav = inputs.navigation;
+    const std::uint64_t seed = inputs.seed;
+    const std::uint64_t trial = inputs.trial_index;
+    s.navigation_error = [nav, seed, trial](int cycle) {
+      const dispersions::StateDelta e = nav.At(seed, trial, static_cast<std::uint64_t>(cycle));
+      return guidance::StateError{e.altitude_m, e.longitude_deg,   e.latitude_deg,
+                                  e.speed_m_s,  e.flight_path_deg, e.heading_deg};
+    };
+  }
+  s.mission_change = config.mission_change;
+  return s;
+}
+
+}  // namespace corridor::montecarlo

@@ -1,0 +1,86 @@
+#pragma once
+// A Monte Carlo campaign file (configs/campaigns/*.yaml): the mission, the
+// guidance mode and its settings, the number of trials, the seed, the
+// dispersions, the retention policy and an optional mission change. The
+// schema is documented in montecarlo/README.md.
+//
+// Everything here is validated before a campaign creates any file: a bad
+// campaign throws InputError naming the file, the line and the field.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/common/config_node.h"
+#include "core/guidance/guidance.h"
+#include "core/mission/mission.h"
+#include "dispersions/dispersion_set.h"
+
+namespace corridor::montecarlo {
+
+// Which trials keep their full trajectory under /trajectories. The summary
+// row of every trial is always kept.
+struct RetentionPolicy {
+  enum class Mode { kAll, kNone, kFailures, kEvery, kWorst };
+  Mode mode = Mode::kNone;
+  std::int64_t every = 1;  // kEvery: trials whose index is a multiple of `every`
+  std::int64_t worst = 0;  // kWorst: how many trials to keep
+  std::string metric;      // kWorst: the metric ranking them (see WorstMetricNames)
+
+  // True when the trial may be kept given only its index and status. For
+  // kWorst this is always true: whether it is among the worst is known only
+  // once the trials before it are committed.
+  bool MayRetain(std::int64_t trial_index, guidance::TrialStatus status) const;
+  // A one-line description ("every 10th trial", "the 5 worst by miss_distance_m").
+  std::string Describe() const;
+};
+
+// The metrics `retention: {worst: N, metric: NAME}` accepts, and whether a
+// larger value is worse (true for distances, peaks and heat load; false for
+// margins). `margin_min` is the smallest of the three margins.
+const std::vector<std::string>& WorstMetricNames();
+bool LargerIsWorse(const std::string& metric);
+
+struct CampaignConfig {
+  std::string source;  // the campaign file (or "<store>:config_yaml" for a rerun)
+  std::string text;    // the campaign file's text, verbatim
+  mission::Mission mission;
+  // "open-loop", "offline" or "online", and the whole `guidance:` mapping,
+  // passed through to MakeGuidance for the mode's own settings.
+  std::string guidance_mode;
+  std::optional<ConfigNode> guidance_node;
+  std::optional<double> bank_deg;  // open-loop: the constant bank angle
+  std::int64_t trials = 0;
+  std::uint64_t seed = 0;
+  dispersions::DispersionSet dispersions;
+  RetentionPolicy retention;
+  std::optional<guidance::MissionChange> mission_change;
+};
+
+// Reads and validates a campaign file. `mission:` is resolved relative to
+// the campaign file's directory.
+CampaignConfig LoadCampaign(const std::string& path);
+// Parses campaign text. When `mission_text` is given, the `mission:` entry is
+// not read from disk: that text is parsed as the mission instead (this is how
+// a rerun rebuilds a campaign from its store alone). Otherwise `mission:` is
+// resolved relative to `base_dir`.
+CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
+                             const std::string& base_dir,
+                             const std::optional<std::string>& mission_text = std::nullopt);
+
+// The guidance law of a campaign, built once and shared by every worker.
+// open-loop flies the constant `bank_deg`. The other modes throw InputError
+// ("guidance mode 'offline' is not available in this build") until they are
+// wired here: this is the single place to add a guidance mode. The returned
+// object refers to `mission`, which must outlive it.
+std::unique_ptr<guidance::Guidance> MakeGuidance(const CampaignConfig& config,
+                                                 const mission::Mission& mission);
+
+// The setup of trial `trial_index` from its sampled inputs alone: the entry
+// state plus the sampled deltas, the environment from the multipliers and
+// density profile, the navigation error function and the mission change.
+guidance::TrialSetup MakeTrialSetup(const CampaignConfig& config,
+                                    const dispersions::TrialInputs& inputs);
+
+}  // namespace corridor::montecarlo

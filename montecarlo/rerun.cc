@@ -1,0 +1,99 @@
+#include "montecarlo/rerun.h"
+
+#include <fmt/format.h>
+
+#include <cstring>
+
+#include "core/common/error.h"
+#include "montecarlo/store.h"
+
+namespace corridor::montecarlo {
+namespace {
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+std::string CompareVectors(const std::vector<double>& a, const std::vector<double>& b,
+                           const std::string& what) {
+  if (a.size() != b.size()) return fmt::format("{} (length {} vs {})", what, a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!SameBits(a[i], b[i])) return fmt::format("{}[{}] ({} vs {})", what, i, a[i], b[i]);
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string CompareRecords(const TrialRecord& a, const TrialRecord& b) {
+  if (a.trial_index != b.trial_index) return "trial_index";
+  if (a.status != b.status) return fmt::format("status ({} vs {})", a.status, b.status);
+  if (a.failure_reason != b.failure_reason) return "failure_reason";
+  const auto& cols = TrialDoubleColumns();
+  if (a.values.size() != cols.size() || b.values.size() != cols.size()) return "column count";
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    if (TrialRecord::IsTimingColumn(cols[i].name)) continue;
+    if (!SameBits(a.values[i], b.values[i])) {
+      return fmt::format("{} ({} vs {})", cols[i].name, a.values[i], b.values[i]);
+    }
+  }
+  if (a.solver_calls != b.solver_calls) return "solver_calls";
+  if (a.solver_failures != b.solver_failures) return "solver_failures";
+  if (std::string d = CompareVectors(a.inputs, b.inputs, "inputs"); !d.empty()) return d;
+  if (a.cycles.size() != b.cycles.size()) return "cycle count";
+  for (std::size_t i = 0; i < a.cycles.size(); ++i) {
+    const guidance::CycleRecord& x = a.cycles[i];
+    const guidance::CycleRecord& y = b.cycles[i];
+    if (x.cycle != y.cycle || !SameBits(x.time_s, y.time_s) ||
+        x.reference_iterations != y.reference_iterations ||
+        x.tracking_iterations != y.tracking_iterations ||
+        x.reference_status != y.reference_status || x.tracking_status != y.tracking_status ||
+        x.fallback != y.fallback) {
+      return fmt::format("cycles[{}]", i);
+    }
+  }
+  if (a.trajectory && b.trajectory) {
+    const auto ca = a.trajectory->Columns();
+    const auto cb = b.trajectory->Columns();
+    for (std::size_t i = 0; i < ca.size(); ++i) {
+      if (std::string d =
+              CompareVectors(*ca[i].values, *cb[i].values, std::string("trajectory.") + ca[i].name);
+          !d.empty()) {
+        return d;
+      }
+    }
+  }
+  return "";
+}
+
+RerunResult RerunTrial(const std::string& store_path, std::int64_t trial_index) {
+  const StoreInfo info = ReadStoreInfo(store_path);
+  if (trial_index < 0 || trial_index >= info.trials_planned) {
+    throw InputError(
+        "command line", 0, "--trial",
+        fmt::format("a trial index in [0, {}) for '{}'", info.trials_planned, store_path));
+  }
+  RerunResult r{
+      ParseCampaign(info.config_yaml, store_path + ":config_yaml", ".", info.mission_yaml),
+      info.seed,
+      info.trials_planned,
+      {},
+      {},
+      std::nullopt,
+      false,
+      ""};
+  // The stored seed is authoritative (it equals the configuration's).
+  r.config.seed = info.seed;
+  const std::unique_ptr<guidance::Guidance> g = MakeGuidance(r.config, r.config.mission);
+  r.flown = FlyTrial(r.config, *g, trial_index, info.trials_planned);
+  guidance::TrialOutcome copy = r.flown.outcome;
+  r.record = MakeRecord(trial_index, r.flown.inputs, std::move(copy), true);
+  r.stored = ReadStoredTrial(store_path, trial_index);
+  if (!r.stored) {
+    r.mismatch = "the store has no row for this trial";
+  } else {
+    r.mismatch = CompareRecords(r.record, *r.stored);
+    r.reproduced = r.mismatch.empty();
+  }
+  return r;
+}
+
+}  // namespace corridor::montecarlo

@@ -1,0 +1,82 @@
+#pragma once
+// The campaign runner: trials in parallel on oneTBB worker threads, one
+// writer (the calling thread) committing them to the journal in trial_index
+// order and checkpointing the HDF5 store.
+//
+// Reproducibility: trial k is set up only from DispersionSet::Sample(seed,
+// k, trials_planned), so its inputs and outcome do not depend on the thread
+// count, the order in which trials finish, or a resume.
+//
+// Memory: workers claim trials in increasing index order and a worker does
+// not start trial k until k < (first uncommitted trial) + window, so at most
+// `window` finished trials wait for the writer, whatever the number of
+// trials. Trajectories that the retention policy will not keep are dropped
+// as soon as a trial ends ("worst n" keeps a bounded set of candidates).
+//
+// Stopping: when *stop becomes non-zero (a signal handler sets it), workers
+// claim no new trial, trials in flight finish, everything contiguous is
+// committed and a final store is written with complete = 0; the journal is
+// kept so that --resume continues exactly where the run stopped.
+
+#include <csignal>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "montecarlo/campaign.h"
+#include "montecarlo/store.h"
+
+namespace corridor::montecarlo {
+
+struct RunOptions {
+  std::string out_path;                 // the store; its journal is out_path + ".journal"
+  bool resume = false;                  // continue the campaign stored at out_path
+  int threads = 0;                      // worker threads; 0 uses every core
+  std::optional<std::int64_t> trials;   // overrides the campaign's `trials`
+  double checkpoint_interval_s = 10.0;  // least time between two store checkpoints
+  bool progress = true;                 // progress on stderr
+  const volatile std::sig_atomic_t* stop = nullptr;  // non-zero requests a clean stop
+  // Called by the writer thread after each batch of commits with the number
+  // of trials committed so far (tests use it to stop a run part way).
+  std::function<void(std::int64_t committed)> on_commit;
+  std::size_t window = 0;  // reorder window; 0 chooses max(64, 16 x threads)
+};
+
+struct RunResult {
+  std::int64_t trials_planned = 0;
+  std::int64_t trials_stored = 0;  // rows in the store when the run ended
+  std::int64_t trials_flown = 0;   // trials flown by this run (not counting resumed ones)
+  std::int64_t failed = 0;         // stored rows with a non-zero status
+  bool complete = false;           // every planned trial is stored
+  bool stopped = false;            // the run was stopped by *stop
+  bool nothing_to_do = false;      // --resume of a campaign that was already complete
+  double wall_time_s = 0.0;
+  int threads = 0;
+};
+
+// Flies trial `trial_index` of a campaign of `trials_planned` trials: samples
+// its inputs, builds its setup and flies it. Never throws: an exception
+// (from sampling, setup or the guidance) becomes status kException with the
+// message as failure reason, and inputs that could not be sampled are NaN.
+struct FlownTrial {
+  std::vector<double> inputs;  // DispersionSet::InputNames() order
+  guidance::TrialOutcome outcome;
+};
+FlownTrial FlyTrial(const CampaignConfig& config, const guidance::Guidance& guidance,
+                    std::int64_t trial_index, std::int64_t trials_planned);
+
+// The worker thread count `options` asks for (every core when 0).
+int ThreadCount(const RunOptions& options);
+
+// Runs (or resumes) a campaign. Everything that can be wrong with the input
+// (the campaign, the guidance settings, the output path, a resume that does
+// not match the stored campaign) throws InputError before any file is
+// created or changed.
+RunResult RunCampaign(const CampaignConfig& config, const RunOptions& options);
+
+// The current time as ISO 8601 UTC ("2026-12-12T05:40:00Z").
+std::string UtcNow();
+
+}  // namespace corridor::montecarlo

@@ -1,0 +1,211 @@
+#include "montecarlo/writer.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <system_error>
+
+#include "core/common/error.h"
+
+namespace corridor::montecarlo {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+void CheckOutputPath(const std::string& out) {
+  if (out.empty()) throw InputError("command line", 0, "--out", "an output store path");
+  const fs::path target(out);
+  fs::path dir = target.parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError("command line", 0, "--out",
+                     fmt::format("the directory '{}' does not exist", dir.string()));
+  }
+  if (fs::is_directory(target, ec)) {
+    throw InputError("command line", 0, "--out", fmt::format("'{}' is a directory", out));
+  }
+  if (::access(dir.c_str(), W_OK) != 0) {
+    throw InputError("command line", 0, "--out",
+                     fmt::format("the directory '{}' is not writable", dir.string()));
+  }
+}
+
+}  // namespace
+
+RunPlan CampaignWriter::Plan(const CampaignConfig& config, const RunOptions& options) {
+  CheckOutputPath(options.out_path);
+  const std::string journal_path = JournalPath(options.out_path);
+  std::error_code ec;
+  RunPlan p;
+  if (config.retention.mode == RetentionPolicy::Mode::kWorst) {
+    p.worst.emplace(static_cast<std::size_t>(config.retention.worst),
+                    LargerIsWorse(config.retention.metric));
+  }
+  if (!options.resume) {
+    p.header.seed = config.seed;
+    p.header.trials_planned = options.trials ? *options.trials : config.trials;
+    if (p.header.trials_planned < 1) {
+      throw InputError("command line", 0, "--trials", "a positive number of trials");
+    }
+    p.header.created_utc = UtcNow();
+    p.header.config_yaml = config.text;
+    p.header.mission_yaml = config.mission.text;
+    return p;
+  }
+  if (!fs::exists(journal_path, ec)) {
+    if (fs::exists(options.out_path, ec)) {
+      const StoreInfo info = ReadStoreInfo(options.out_path);
+      if (info.config_yaml != config.text) {
+        throw InputError(config.source, 0, "",
+                         "the campaign file differs from the configuration stored in '" +
+                             options.out_path + "'; refusing to resume");
+      }
+      if (info.complete) {
+        p.nothing_to_do = true;
+        p.header.trials_planned = info.trials_planned;
+        p.stored_when_complete = info.trials_stored;
+        return p;
+      }
+    }
+    throw InputError(
+        "command line", 0, "--resume",
+        fmt::format("no interrupted campaign to resume: '{}' does not exist", journal_path));
+  }
+  JournalReader reader(journal_path);
+  p.header = reader.header();
+  if (p.header.config_yaml != config.text) {
+    throw InputError(config.source, 0, "",
+                     "the campaign file differs from the configuration the stored campaign was "
+                     "started with; refusing to resume (run without --resume to start afresh)");
+  }
+  if (p.header.mission_yaml != config.mission.text) {
+    throw InputError(config.mission.source, 0, "",
+                     "the mission file differs from the one the stored campaign was started "
+                     "with; refusing to resume");
+  }
+  if (options.trials && *options.trials != p.header.trials_planned) {
+    throw InputError("command line", 0, "--trials",
+                     fmt::format("the stored campaign plans {} trials; a resume cannot change "
+                                 "that (got {})",
+                                 p.header.trials_planned, *options.trials));
+  }
+  while (auto r = reader.Next()) {
+    if (r->trial_index != p.committed) break;
+    ++p.committed;
+    if (r->status != 0) ++p.failed;
+    if (p.worst) p.worst->Offer(r->Value(config.retention.metric), r->trial_index);
+  }
+  p.append_at = reader.valid_bytes();
+  return p;
+}
+
+CampaignWriter::CampaignWriter(const CampaignConfig& config, const RunOptions& options,
+                               RunPlan plan)
+    : config_(config),
+      options_(options),
+      plan_(std::move(plan)),
+      journal_path_(JournalPath(options.out_path)),
+      start_(Clock::now()),
+      tty_(::isatty(2) != 0) {
+  if (options_.resume) {
+    journal_.emplace(journal_path_, plan_.append_at);
+  } else {
+    std::error_code ec;
+    fs::remove(journal_path_, ec);
+    journal_.emplace(journal_path_, plan_.header);
+  }
+  store_ = WriteStoreFromJournal(journal_path_, config_, options_.out_path, false);
+  last_checkpoint_ = Clock::now();
+  last_progress_ = last_checkpoint_;
+}
+
+void CampaignWriter::Commit(std::vector<TrialRecord>& batch) {
+  if (batch.empty()) return;
+  std::string bytes;
+  std::int64_t expected = plan_.committed;
+  for (TrialRecord& r : batch) {
+    if (r.trial_index != expected++) {
+      throw ApiError(fmt::format("CampaignWriter::Commit: trial {} out of order", r.trial_index));
+    }
+    if (plan_.worst && !plan_.worst->Offer(r.Value(config_.retention.metric), r.trial_index)) {
+      r.trajectory.reset();
+    }
+    if (r.status != 0) ++plan_.failed;
+    bytes += FrameRecord(RecordKind::kTrial, EncodeRecord(r));
+  }
+  journal_->Write(bytes);
+  const auto n = static_cast<std::int64_t>(batch.size());
+  plan_.committed += n;
+  flown_ += n;
+  if (options_.on_commit) options_.on_commit(plan_.committed);
+}
+
+void CampaignWriter::MaybeCheckpoint() {
+  const double due_s = std::max(options_.checkpoint_interval_s, 10.0 * store_.seconds);
+  if (Seconds(last_checkpoint_, Clock::now()) < due_s) return;
+  journal_->Sync();
+  store_ = WriteStoreFromJournal(journal_path_, config_, options_.out_path, false);
+  last_checkpoint_ = Clock::now();
+}
+
+void CampaignWriter::ShowProgress() {
+  if (!options_.progress) return;
+  const auto now = Clock::now();
+  if (Seconds(last_progress_, now) < (tty_ ? 0.2 : 10.0)) return;
+  last_progress_ = now;
+  const double elapsed = Seconds(start_, now);
+  const double rate = elapsed > 0 ? static_cast<double>(flown_) / elapsed : 0.0;
+  const std::int64_t planned = plan_.header.trials_planned;
+  const double left = static_cast<double>(planned - plan_.committed);
+  const std::string eta = rate > 0 ? fmt::format("{:.0f} s", left / rate) : "?";
+  const double fraction =
+      planned > 0 ? static_cast<double>(plan_.committed) / static_cast<double>(planned) : 1.0;
+  if (tty_) {
+    const int width = 30;
+    std::string bar(static_cast<std::size_t>(fraction * width), '#');
+    bar.resize(width, '.');
+    std::cerr << fmt::format("\r[{}] {}/{} {:.1f} trials/s ETA {} failures {}   ", bar,
+                             plan_.committed, planned, rate, eta, plan_.failed);
+  } else {
+    std::cerr << fmt::format(
+        "corridor run: {}/{} trials ({:.0f} %), {:.1f} trials/s, ETA {}, failures {}\n",
+        plan_.committed, planned, 100.0 * fraction, rate, eta, plan_.failed);
+  }
+  std::cerr.flush();
+}
+
+RunResult CampaignWriter::Finish(bool stopped) {
+  journal_->Sync();
+  const std::int64_t planned = plan_.header.trials_planned;
+  const bool complete = plan_.committed == planned;
+  store_ = WriteStoreFromJournal(journal_path_, config_, options_.out_path, complete);
+  journal_.reset();
+  if (complete) {
+    std::error_code ec;
+    fs::remove(journal_path_, ec);
+  }
+  if (options_.progress) {
+    last_progress_ = Clock::time_point{};
+    ShowProgress();
+    if (tty_) std::cerr << "\n";
+  }
+  RunResult r;
+  r.trials_planned = planned;
+  r.trials_stored = store_.trials;
+  r.trials_flown = flown_;
+  r.failed = store_.failed;
+  r.complete = complete;
+  r.stopped = !complete && stopped;
+  r.wall_time_s = Seconds(start_, Clock::now());
+  return r;
+}
+
+}  // namespace corridor::montecarlo

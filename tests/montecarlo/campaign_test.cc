@@ -1,0 +1,146 @@
+#include "montecarlo/campaign.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "core/common/error.h"
+#include "tests/montecarlo/test_util.h"
+
+namespace corridor::montecarlo {
+namespace {
+
+using testing::CampaignText;
+using testing::ScratchDir;
+using testing::WriteCampaign;
+
+TEST(Campaign, ShippedQuickCampaignParses) {
+  const CampaignConfig c =
+      LoadCampaign(std::string(CORRIDOR_SOURCE_DIR) + "/configs/campaigns/quick.yaml");
+  EXPECT_EQ(c.guidance_mode, "open-loop");
+  ASSERT_TRUE(c.bank_deg.has_value());
+  EXPECT_DOUBLE_EQ(*c.bank_deg, 40.0);
+  EXPECT_GE(c.trials, 50);
+  EXPECT_LE(c.trials, 200);
+  EXPECT_EQ(c.mission.name, "rlv-entry");
+  EXPECT_EQ(c.dispersions.InputNames().size(), 9u);
+  EXPECT_EQ(c.retention.mode, RetentionPolicy::Mode::kEvery);
+  EXPECT_EQ(c.retention.every, 10);
+}
+
+TEST(Campaign, TrialSetupAppliesTheSampledInputs) {
+  ScratchDir dir("setup");
+  const CampaignConfig c = LoadCampaign(WriteCampaign(dir, "c.yaml", CampaignText(10)));
+  const dispersions::TrialInputs in = c.dispersions.Sample(c.seed, 3, 10);
+  const guidance::TrialSetup s = MakeTrialSetup(c, in);
+  EXPECT_EQ(s.initial_state.altitude_m,
+            c.mission.entry.altitude_m + in.values.at("initial_altitude_m"));
+  EXPECT_EQ(s.initial_state.speed_m_s,
+            c.mission.entry.speed_m_s + in.values.at("initial_speed_m_s"));
+  EXPECT_EQ(s.initial_state.heading_deg, c.mission.entry.heading_deg);
+  EXPECT_EQ(s.environment.density_multiplier, in.values.at("density"));
+  EXPECT_EQ(s.environment.lift_multiplier, in.values.at("cl"));
+  EXPECT_EQ(s.environment.drag_multiplier, in.values.at("cd"));
+  EXPECT_NE(s.environment.lift_multiplier, 1.0);
+  EXPECT_FALSE(static_cast<bool>(s.navigation_error));
+}
+
+TEST(Campaign, NavigationErrorComesFromTheTrialStream) {
+  ScratchDir dir("nav");
+  std::string text = CampaignText(10);
+  text.replace(text.find("retention"), 0,
+               "  navigation_altitude_m: {distribution: uniform, min: -50, max: 50}\n");
+  const CampaignConfig c = LoadCampaign(WriteCampaign(dir, "c.yaml", text));
+  const dispersions::TrialInputs in = c.dispersions.Sample(c.seed, 2, 10);
+  const guidance::TrialSetup s = MakeTrialSetup(c, in);
+  ASSERT_TRUE(static_cast<bool>(s.navigation_error));
+  const guidance::StateError e = s.navigation_error(5);
+  EXPECT_EQ(e[0], c.dispersions.NavigationError(c.seed, 2, 5).altitude_m);
+  EXPECT_NE(e[0], 0.0);
+  EXPECT_LE(std::abs(e[0]), 50.0);
+  EXPECT_EQ(e[3], 0.0);
+}
+
+// Asserts that parsing `text` throws InputError on `line` naming `field`.
+void ExpectInputError(const std::string& text, int line, const std::string& field) {
+  ScratchDir dir("bad");
+  const std::string path = WriteCampaign(dir, "c.yaml", text);
+  try {
+    LoadCampaign(path);
+    FAIL() << "no error for field " << field;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+TEST(Campaign, BadFilesNameFileLineAndField) {
+  ExpectInputError(CampaignText(10) + "trails: 5\n", 14, "trails");
+  ExpectInputError("mission: mission.yaml\nguidance: {mode: open-loop, bank_deg: 40}\nseed: 1\n", 1,
+                   "trials");
+  ExpectInputError(
+      "mission: mission.yaml\nguidance: {mode: open-loop, bank_deg: 400}\n"
+      "trials: 3\nseed: 1\n",
+      2, "guidance.bank_deg");
+  ExpectInputError(
+      "mission: mission.yaml\nguidance: {mode: closed, bank_deg: 4}\n"
+      "trials: 3\nseed: 1\n",
+      2, "guidance.mode");
+  ExpectInputError(
+      "mission: nowhere.yaml\nguidance: {mode: open-loop, bank_deg: 4}\n"
+      "trials: 3\nseed: 1\n",
+      1, "mission");
+  ExpectInputError(CampaignText(10, "sometimes"), 13, "retention");
+  ExpectInputError(CampaignText(10, "{worst: 3, metric: colour}"), 13, "retention.metric");
+  ExpectInputError(CampaignText(10, "{every: 0}"), 13, "retention.every");
+  ExpectInputError(CampaignText(0), 3, "trials");
+  ExpectInputError(CampaignText(10, "all", "pseudo_random", -4), 4, "seed");
+}
+
+TEST(Campaign, UnavailableGuidanceModeIsAClearInputError) {
+  ScratchDir dir("mode");
+  std::string text = CampaignText(10);
+  text.replace(text.find("{mode: open-loop, bank_deg: 40}"), 31, "{mode: offline}");
+  const CampaignConfig c = LoadCampaign(WriteCampaign(dir, "c.yaml", text));
+  EXPECT_EQ(c.guidance_mode, "offline");
+  try {
+    MakeGuidance(c, c.mission);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("guidance mode 'offline' is not available in this build"),
+              std::string::npos)
+        << e.what();
+    EXPECT_EQ(e.field(), "guidance.mode");
+  }
+}
+
+TEST(Campaign, MissionChangeIsParsed) {
+  ScratchDir dir("change");
+  const std::string text = CampaignText(10) +
+                           "mission_change:\n  name: divert\n  time_s: 300\n"
+                           "  target: {latitude_deg: 65, longitude_deg: 14}\n";
+  const CampaignConfig c = LoadCampaign(WriteCampaign(dir, "c.yaml", text));
+  ASSERT_TRUE(c.mission_change.has_value());
+  EXPECT_EQ(c.mission_change->name, "divert");
+  EXPECT_EQ(c.mission_change->time_s, 300.0);
+  EXPECT_EQ(c.mission_change->target.latitude_deg, 65.0);
+  EXPECT_EQ(c.mission_change->target.altitude_m, c.mission.target.altitude_m);
+}
+
+TEST(Retention, PoliciesSelectTheRightTrials) {
+  RetentionPolicy p;
+  p.mode = RetentionPolicy::Mode::kEvery;
+  p.every = 5;
+  EXPECT_TRUE(p.MayRetain(10, guidance::TrialStatus::kOk));
+  EXPECT_FALSE(p.MayRetain(11, guidance::TrialStatus::kOk));
+  p.mode = RetentionPolicy::Mode::kFailures;
+  EXPECT_FALSE(p.MayRetain(10, guidance::TrialStatus::kOk));
+  EXPECT_TRUE(p.MayRetain(10, guidance::TrialStatus::kIntegratorFailure));
+  EXPECT_TRUE(LargerIsWorse("miss_distance_m"));
+  EXPECT_FALSE(LargerIsWorse("margin_heat_rate"));
+}
+
+}  // namespace
+}  // namespace corridor::montecarlo
