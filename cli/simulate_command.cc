@@ -10,7 +10,13 @@
 #include "cli/flight_json.h"
 #include "cli/output.h"
 #include "core/common/error.h"
+#include "core/guidance/closed_loop.h"
+#include "core/guidance/mission_change.h"
+#include "core/io/trajectory_io.h"
 #include "core/mission/mission.h"
+#include "core/scp/verification.h"
+#include "dispersions/dispersion_set.h"
+#include "montecarlo/campaign.h"
 
 namespace corridor::cli {
 namespace {
@@ -20,50 +26,141 @@ struct SimulateArgs {
   std::string guidance = "open-loop";
   std::optional<double> bank_deg;
   std::string out_path;
+  std::string dispersion;
+  std::string mission_change;
+  std::uint64_t seed = 0;
   bool json = false;
 };
+
+nlohmann::json CyclesJson(const std::vector<guidance::CycleRecord>& cycles) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const guidance::CycleRecord& c : cycles) {
+    out.push_back({{"cycle", c.cycle},
+                   {"time_s", c.time_s},
+                   {"reference_solve_s", c.reference_solve_s},
+                   {"reference_iterations", c.reference_iterations},
+                   {"reference_status", c.reference_status},
+                   {"tracking_solve_s", c.tracking_solve_s},
+                   {"tracking_iterations", c.tracking_iterations},
+                   {"tracking_status", c.tracking_status},
+                   {"fallback", c.fallback}});
+  }
+  return out;
+}
 
 int RunSimulate(const SimulateArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const mission::Mission m = mission::LoadMission(args.mission_path);
-  if (args.guidance != "open-loop") {
-    throw InputError("command line", 0, "--guidance",
-                     fmt::format("'{}' guidance needs the trajectory optimizer; this build flies "
-                                 "open-loop only",
-                                 args.guidance));
+  if (args.bank_deg && args.guidance != "open-loop") {
+    throw InputError("command line", 0, "--bank-deg", "only applies to --guidance open-loop");
   }
-  if (!args.bank_deg) {
-    throw InputError("command line", 0, "--bank-deg",
-                     "open-loop flight needs --bank-deg X (flying the optimized reference "
-                     "open loop needs the trajectory optimizer)");
-  }
-  if (std::abs(*args.bank_deg) > 180.0) {
+  if (args.bank_deg && std::abs(*args.bank_deg) > 180.0) {
     throw InputError("command line", 0, "--bank-deg", "expected a bank angle in [-180, 180] deg");
   }
+  // The dispersed trial: a named set (case1, case2, table6_1, ...) or a file,
+  // sampled as trial 0 of --seed.
+  dispersions::DispersionSet set;
+  if (!args.dispersion.empty()) {
+    std::optional<dispersions::DispersionSet> named = dispersions::NamedDispersionSet(args.dispersion);
+    set = named ? *named : dispersions::LoadDispersionFile(args.dispersion);
+  }
+  std::optional<guidance::MissionChange> change;
+  if (!args.mission_change.empty()) {
+    change = guidance::NamedMissionChange(args.mission_change, m.target);
+    if (!change) change = guidance::LoadMissionChange(args.mission_change, m);
+    if (args.guidance != "online") {
+      throw InputError("command line", 0, "--mission-change",
+                       "a mission change needs --guidance online (offline and open-loop guidance "
+                       "cannot retarget)");
+    }
+  }
+  const scp::ScpSettings optimizer =
+      m.optimizer ? scp::ParseScpSettings(*m.optimizer) : scp::ScpSettings{};
+  const guidance::ClosedLoopSettings loop =
+      m.guidance ? guidance::ParseClosedLoopSettings(*m.guidance, optimizer)
+                 : [&] {
+                     guidance::ClosedLoopSettings s;
+                     s.reference = optimizer;
+                     return s;
+                   }();
   OutputFile out(args.out_path);  // validates the path before the flight
-  const models::EntryModel model(m.model);
-  plant::Trajectory trajectory;
-  const plant::FlightSummary flight =
-      plant::Fly(model, {}, m.plant, m.entry, plant::BankCommand::Constant(*args.bank_deg),
-                 m.flight_time_s, &trajectory);
-  const mission::FlightReport report = mission::Evaluate(m, flight);
+  const dispersions::TrialInputs inputs = set.Sample(args.seed, 0, 1);
+  const guidance::TrialSetup setup = montecarlo::MakeTrialSetup(m, inputs, change);
+
+  auto model = std::make_shared<const models::EntryModel>(m.model);
+  std::unique_ptr<guidance::Guidance> law;
+  double optimize_s = 0.0;
+  if (args.guidance == "open-loop" && args.bank_deg) {
+    law = std::make_unique<guidance::OpenLoopGuidance>(m, model,
+                                                       plant::BankCommand::Constant(*args.bank_deg));
+  } else {
+    // The nominal reference, optimized at the entry interface.
+    const auto t = std::chrono::steady_clock::now();
+    scp::NodeTrajectory reference = guidance::OptimizeReference(m, *model, loop.reference);
+    optimize_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    if (args.guidance == "open-loop") {
+      law = std::make_unique<guidance::OpenLoopGuidance>(
+          m, model, scp::BankCommandOf(reference, model->scaling()));
+    } else {
+      law = std::make_unique<guidance::ClosedLoopGuidance>(m, model, loop, args.guidance == "online",
+                                                           std::move(reference));
+    }
+  }
+  const guidance::TrialOutcome outcome = law->Fly(setup);
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (out.enabled()) {
-    WriteFlightFile(out.temporary_path(), m, "open-loop", trajectory);
+    WriteFlightFile(out.temporary_path(), m, args.guidance, outcome.trajectory);
     out.Commit();
   }
   if (args.json) {
-    nlohmann::json j = FlightJson(m, report);
-    j["guidance"] = "open-loop";
-    j["bank_deg"] = *args.bank_deg;
-    j["timing"] = {{"total_s", total_s}, {"solver_s", 0.0}};
+    mission::Mission flown = m;
+    if (change) flown.target = change->target;
+    nlohmann::json j = FlightJson(flown, outcome.report);
+    j["guidance"] = args.guidance;
+    j["trial_status"] = guidance::ToString(outcome.status);
+    if (!outcome.failure_reason.empty()) j["failure_reason"] = outcome.failure_reason;
+    if (args.bank_deg) j["bank_deg"] = *args.bank_deg;
+    if (!args.dispersion.empty()) j["dispersion"] = args.dispersion;
+    nlohmann::json applied = nlohmann::json::object();
+    for (const auto& [name, value] : inputs.values) applied[name] = value;
+    j["inputs"] = applied;
+    if (change) {
+      j["mission_change"] = {{"name", change->name},
+                             {"time_s", change->time_s},
+                             {"target",
+                              {{"altitude_m", change->target.altitude_m},
+                               {"longitude_deg", change->target.longitude_deg},
+                               {"latitude_deg", change->target.latitude_deg},
+                               {"flight_path_deg", change->target.flight_path_deg},
+                               {"heading_deg", change->target.heading_deg}}}};
+    }
+    j["cycles"] = CyclesJson(outcome.cycles);
+    j["solver"] = {{"calls", outcome.solver_calls},
+                   {"failures", outcome.solver_failures},
+                   {"time_max_s", outcome.solver_time_max_s},
+                   {"time_total_s", outcome.solver_time_total_s}};
+    j["timing"] = {{"total_s", total_s},
+                   {"solver_s", outcome.solver_time_total_s},
+                   {"reference_optimization_s", optimize_s}};
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << FlightText(m, report);
+    mission::Mission flown = m;
+    if (change) flown.target = change->target;
+    std::cout << fmt::format("guidance         {} ({})\n", args.guidance,
+                             guidance::ToString(outcome.status));
+    if (!outcome.failure_reason.empty()) std::cout << "                 " << outcome.failure_reason << "\n";
+    std::cout << FlightText(flown, outcome.report);
+    if (!outcome.cycles.empty()) {
+      std::cout << fmt::format("guidance cycles  {}, solver calls {}, failures {}, max solve {:.3f} s\n",
+                               outcome.cycles.size(), outcome.solver_calls, outcome.solver_failures,
+                               outcome.solver_time_max_s);
+    }
     if (out.enabled()) std::cout << "trajectory       " << args.out_path << "\n";
   }
-  return flight.ok() ? kExitOk : kExitRuntimeFailure;
+  return outcome.status == guidance::TrialStatus::kOk || outcome.status == guidance::TrialStatus::kFallback
+             ? kExitOk
+             : kExitRuntimeFailure;
 }
 
 }  // namespace
@@ -76,6 +173,11 @@ void RegisterSimulate(CLI::App& app, Action& action) {
   cmd->add_option("--guidance", args->guidance, "Guidance mode")
       ->check(CLI::IsMember({"open-loop", "offline", "online"}));
   cmd->add_option("--bank-deg", args->bank_deg, "Constant bank angle for open-loop flight (deg)");
+  cmd->add_option("--dispersion", args->dispersion,
+                  "Dispersed trial: case1 | case2 | table6_1 | table6_1_online | a dispersions YAML file");
+  cmd->add_option("--mission-change", args->mission_change,
+                  "New target in flight (online guidance): case1..case4 (Table 6.2) or a YAML file");
+  cmd->add_option("--seed", args->seed, "Seed of the sampled dispersions (trial 0 of this seed)");
   cmd->add_option("--out", args->out_path, "Write the trajectory to this HDF5 file");
   cmd->add_flag("--json", args->json, "Print the flight summary as one JSON object on stdout");
   cmd->callback([args, &action]() { action = [args]() { return RunSimulate(*args); }; });

@@ -1,5 +1,8 @@
 #include "montecarlo/campaign.h"
 
+#include "core/guidance/closed_loop.h"
+#include "core/guidance/mission_change.h"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -55,26 +58,7 @@ RetentionPolicy ParseRetention(const ConfigNode& node) {
   node.Fail("a mapping with 'every: K' or 'worst: N' and 'metric: NAME'");
 }
 
-mission::Target ParseTarget(const ConfigNode& node, const mission::Target& defaults) {
-  node.ExpectOnly(
-      {"altitude_m", "longitude_deg", "latitude_deg", "flight_path_deg", "heading_deg"});
-  mission::Target t;
-  t.altitude_m = node.GetDoubleIn("altitude_m", 0.0, 1.0e6, defaults.altitude_m);
-  t.longitude_deg = node.GetDoubleIn("longitude_deg", -360.0, 360.0, defaults.longitude_deg);
-  t.latitude_deg = node.GetDoubleIn("latitude_deg", -90.0, 90.0, defaults.latitude_deg);
-  t.flight_path_deg = node.GetDoubleIn("flight_path_deg", -89.0, 89.0, defaults.flight_path_deg);
-  t.heading_deg = node.GetDoubleIn("heading_deg", -360.0, 360.0, defaults.heading_deg);
-  return t;
-}
 
-guidance::MissionChange ParseMissionChange(const ConfigNode& node, const mission::Mission& m) {
-  node.ExpectOnly({"name", "time_s", "target"});
-  guidance::MissionChange c;
-  c.name = node.GetString("name", "mission-change");
-  c.time_s = node.GetDoubleIn("time_s", 0.0, m.flight_time_s);
-  c.target = ParseTarget(node.Child("target"), m.target);
-  return c;
-}
 
 }  // namespace
 
@@ -175,7 +159,13 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
     c.retention.mode = RetentionPolicy::Mode::kFailures;
   }
   if (root.Has("mission_change")) {
-    c.mission_change = ParseMissionChange(root.Child("mission_change"), c.mission);
+    const ConfigNode change = root.Child("mission_change");
+    if (change.IsScalar()) {
+      c.mission_change = guidance::NamedMissionChange(change.AsString(), c.mission.target);
+      if (!c.mission_change) change.Fail("expected case1, case2, case3, case4 or a mapping");
+    } else {
+      c.mission_change = guidance::ParseMissionChange(change, c.mission);
+    }
   }
   return c;
 }
@@ -191,17 +181,31 @@ std::unique_ptr<guidance::Guidance> MakeGuidance(const CampaignConfig& config,
     return std::make_unique<guidance::OpenLoopGuidance>(
         mission, std::move(model), plant::BankCommand::Constant(*config.bank_deg));
   }
-  const int line = config.guidance_node ? config.guidance_node->Child("mode").line() : 0;
-  throw InputError(config.source, line, "guidance.mode",
-                   fmt::format("guidance mode '{}' is not available in this build (open-loop is)",
-                               config.guidance_mode));
+  // Offline and online tracking: the reference is optimized once, here, with
+  // the nominal models and shared read-only by every trial.
+  const scp::ScpSettings base =
+      mission.optimizer ? scp::ParseScpSettings(*mission.optimizer) : scp::ScpSettings{};
+  const guidance::ClosedLoopSettings settings =
+      config.guidance_node ? guidance::ParseClosedLoopSettings(*config.guidance_node, base)
+                           : guidance::ClosedLoopSettings{};
+  auto model = std::make_shared<const models::EntryModel>(mission.model);
+  scp::NodeTrajectory reference = guidance::OptimizeReference(mission, *model, settings.reference);
+  return std::make_unique<guidance::ClosedLoopGuidance>(mission, std::move(model), settings,
+                                                        config.guidance_mode == "online",
+                                                        std::move(reference));
 }
 
 guidance::TrialSetup MakeTrialSetup(const CampaignConfig& config,
                                     const dispersions::TrialInputs& inputs) {
+  return MakeTrialSetup(config.mission, inputs, config.mission_change);
+}
+
+guidance::TrialSetup MakeTrialSetup(const mission::Mission& mission,
+                                    const dispersions::TrialInputs& inputs,
+                                    const std::optional<guidance::MissionChange>& change) {
   guidance::TrialSetup s;
   const dispersions::StateDelta d = inputs.InitialStateDelta();
-  s.initial_state = config.mission.entry;
+  s.initial_state = mission.entry;
   s.initial_state.altitude_m += d.altitude_m;
   s.initial_state.longitude_deg += d.longitude_deg;
   s.initial_state.latitude_deg += d.latitude_deg;
@@ -225,7 +229,7 @@ guidance::TrialSetup MakeTrialSetup(const CampaignConfig& config,
                                   e.speed_m_s,  e.flight_path_deg, e.heading_deg};
     };
   }
-  s.mission_change = config.mission_change;
+  s.mission_change = change;
   return s;
 }
 

@@ -82,5 +82,9 @@ std::unique_ptr<guidance::Guidance> MakeGuidance(const CampaignConfig& config,
 // density profile, the navigation error function and the mission change.
 guidance::TrialSetup MakeTrialSetup(const CampaignConfig& config,
                                     const dispersions::TrialInputs& inputs);
+// The same for a mission outside a campaign (corridor simulate).
+guidance::TrialSetup MakeTrialSetup(const mission::Mission& mission,
+                                    const dispersions::TrialInputs& inputs,
+                                    const std::optional<guidance::MissionChange>& change);
 
 }  // namespace corridor::montecarlo

@@ -45,7 +45,7 @@ enum class TrialStatus : int {
   kIntegratorFailure = 1,  // CVODE failed; the trajectory ends there
   kGuidanceFailure = 2,    // no usable guidance solution even after fallbacks
   kException = 3,          // an unexpected exception, message in failure_reason
-  kFallback = 4,           // the flight completed but guidance used its fallback
+  kFallback = 4,           // reserved: fallbacks are counted per cycle, not a trial failure
 };
 const char* ToString(TrialStatus status);
 

@@ -1,0 +1,200 @@
+#include "core/guidance/closed_loop.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <exception>
+
+#include "core/common/error.h"
+#include "core/scp/verification.h"
+
+namespace corridor::guidance {
+
+using models::kDegToRad;
+using models::kRadToDeg;
+
+void ClosedLoopSettings::Validate() const {
+  if (cycles < 1 || cycles > 1000) throw ApiError("ClosedLoopSettings: cycles must be in [1, 1000]");
+  if (intervals_per_cycle < 1 || intervals_per_cycle > 1000) {
+    throw ApiError("ClosedLoopSettings: intervals_per_cycle must be in [1, 1000]");
+  }
+  tracking.Validate();
+  reference.Validate();
+}
+
+ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::ScpSettings& base) {
+  node.ExpectOnly({"mode", "cycles", "intervals_per_cycle", "terminal_weight", "state_weight",
+                   "control_weight", "error_tolerance", "bank_error_max_deg", "path_slack_weight",
+                   "objective", "bank_deg"});
+  ClosedLoopSettings s;
+  s.reference = base;
+  s.cycles = static_cast<int>(node.GetIntIn("cycles", 1, 1000, s.cycles));
+  s.intervals_per_cycle = static_cast<int>(node.GetIntIn("intervals_per_cycle", 1, 1000, s.intervals_per_cycle));
+  s.tracking.terminal_weight = node.GetDoubleIn("terminal_weight", 0.0, 1e9, s.tracking.terminal_weight);
+  s.tracking.state_weight = node.GetDoubleIn("state_weight", 0.0, 1e9, s.tracking.state_weight);
+  s.tracking.control_weight = node.GetDoubleIn("control_weight", 1e-12, 1e9, s.tracking.control_weight);
+  s.tracking.bank_error_max_deg =
+      node.GetDoubleIn("bank_error_max_deg", 1e-3, 180.0, s.tracking.bank_error_max_deg);
+  s.tracking.path_slack_weight =
+      node.GetDoubleIn("path_slack_weight", 1e-6, 1e12, s.tracking.path_slack_weight);
+  if (node.Has("error_tolerance")) {
+    const ConfigNode e = node.Child("error_tolerance");
+    e.ExpectOnly({"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s", "flight_path_deg",
+                  "heading_deg", "bank_deg"});
+    const char* names[7] = {"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s",
+                            "flight_path_deg", "heading_deg", "bank_deg"};
+    for (std::size_t j = 0; j < 7; ++j) {
+      s.tracking.error_tolerance[j] = e.GetDoubleIn(names[j], 1e-9, 1e9, s.tracking.error_tolerance[j]);
+    }
+  }
+  if (node.Has("objective")) {
+    s.reference.objective = scp::ParseObjective(node.GetString("objective"), node.source(), "guidance.objective");
+  }
+  return s;
+}
+
+scp::NodeTrajectory OptimizeReference(const mission::Mission& mission, const models::EntryModel& model,
+                                      const scp::ScpSettings& settings) {
+  const scp::ScpResult r = scp::Optimize(model, scp::ProblemFromMission(mission, model.scaling()), settings);
+  if (r.status == scp::ScpStatus::kSolverFailure || r.trajectory.size() < 2) {
+    throw std::runtime_error(fmt::format("reference optimization failed: {}", r.message));
+  }
+  return r.trajectory;
+}
+
+ClosedLoopGuidance::ClosedLoopGuidance(const mission::Mission& mission,
+                                       std::shared_ptr<const models::EntryModel> model,
+                                       ClosedLoopSettings settings, bool online,
+                                       scp::NodeTrajectory reference)
+    : mission_(mission),
+      model_(std::move(model)),
+      settings_(std::move(settings)),
+      online_(online),
+      reference_(std::move(reference)) {
+  settings_.Validate();
+}
+
+namespace {
+
+// The navigated 7-state: the true state plus the cycle's knowledge error (the
+// bank is the actuator's own, known exactly).
+models::Vector7 Navigated(const plant::FlightState& truth, const StateError& e,
+                          const models::Scaling& s) {
+  plant::FlightState n = truth;
+  n.altitude_m += e[0];
+  n.longitude_deg += e[1];
+  n.latitude_deg += e[2];
+  n.speed_m_s += e[3];
+  n.flight_path_deg += e[4];
+  n.heading_deg += e[5];
+  return n.ToScaled(s);
+}
+
+plant::BankCommand CommandFrom(const scp::NodeTrajectory& plan) {
+  std::vector<double> bank(plan.size());
+  for (std::size_t i = 0; i < plan.size(); ++i) bank[i] = plan.x[i][models::kSigma] * kRadToDeg;
+  return plant::BankCommand(plan.time_s, bank);
+}
+
+}  // namespace
+
+TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
+  const auto start = std::chrono::steady_clock::now();
+  TrialOutcome out;
+  mission::Mission flown_mission = mission_;  // its target may change in flight
+  try {
+    const models::EntryModel& model = *model_;
+    const models::Scaling& s = model.scaling();
+    plant::Plant plant(model, setup.environment, mission_.plant);
+    plant.Start(setup.initial_state);
+    const double t0 = setup.initial_state.time_s;
+    const double tf = mission_.flight_time_s;
+    const double cycle_s = (tf - t0) / settings_.cycles;
+    scp::NodeTrajectory reference = reference_;
+    plant::BankCommand command = CommandFrom(reference);  // the last good command
+    bool changed = false;
+    for (int k = 0; k < settings_.cycles; ++k) {
+      const double tk = t0 + k * cycle_s;
+      const double tk1 = k + 1 == settings_.cycles ? tf : t0 + (k + 1) * cycle_s;
+      if (setup.mission_change && !changed && tk >= setup.mission_change->time_s - 1e-9) {
+        flown_mission.target = setup.mission_change->target;
+        changed = true;
+      }
+      const StateError err = setup.navigation_error ? setup.navigation_error(k) : StateError{};
+      const models::Vector7 x_nav = Navigated(plant.state(), err, s);
+      const int intervals = settings_.intervals_per_cycle * (settings_.cycles - k);
+      CycleRecord rec;
+      rec.cycle = k;
+      rec.time_s = tk;
+      if (online_) {
+        // One reference SOCP from the current state to the (current) target.
+        scp::ScpSettings rs = settings_.reference;
+        rs.intervals = intervals;
+        rs.max_iterations = 1;
+        rs.initial_guess_bank_deg.reset();
+        scp::ScpProblem problem;
+        problem.initial_state = x_nav;
+        problem.initial_time_s = tk;
+        problem.final_time_s = tf;
+        problem.target = flown_mission.target;
+        problem.limits = mission_.limits;
+        scp::NodeTrajectory guess = Resample(reference, tk, tf, intervals);
+        guess.x.front() = x_nav;
+        const scp::ScpResult r = scp::Optimize(model, problem, rs, &guess);
+        ++out.solver_calls;
+        rec.reference_solve_s = r.solver_time_s;
+        rec.reference_iterations = r.history.empty() ? 0 : r.history.front().solver_iterations;
+        rec.reference_status = r.history.empty() ? "none" : r.history.front().solver_status;
+        out.solver_time_total_s += r.solver_time_s;
+        out.solver_time_max_s = std::max(out.solver_time_max_s, r.solver_time_s);
+        if (r.status != scp::ScpStatus::kSolverFailure && r.trajectory.size() == guess.size()) {
+          reference = r.trajectory;
+        } else {
+          ++out.solver_failures;
+          rec.fallback = true;
+        }
+      }
+      const scp::NodeTrajectory grid = Resample(reference, tk, tf, intervals);
+      const TrackingResult tr = SolveTracking(model, grid, x_nav, mission_.limits, settings_.tracking);
+      ++out.solver_calls;
+      rec.tracking_solve_s = tr.solve_time_s;
+      rec.tracking_iterations = tr.iterations;
+      rec.tracking_status = socp::ToString(tr.status);
+      out.solver_time_total_s += tr.solve_time_s;
+      out.solver_time_max_s = std::max(out.solver_time_max_s, tr.solve_time_s);
+      if (tr.usable) {
+        command = CommandFrom(tr.plan);
+      } else {
+        ++out.solver_failures;
+        rec.fallback = true;
+      }
+      out.cycles.push_back(rec);
+      const plant::Termination term = plant.Advance(tk1, command, k + 1 == settings_.cycles);
+      if (term == plant::Termination::kFailed) break;
+      if (plant.finished()) break;
+    }
+    const plant::FlightSummary summary = plant.Summary();
+    out.report = mission::Evaluate(flown_mission, summary);
+    out.trajectory = plant.trajectory();
+    // A completed flight is a trial outcome even when some cycles fell back
+    // to the last good command: the fallbacks are counted in solver_failures
+    // and flagged per cycle, and the flight's margins speak for themselves.
+    if (!summary.ok()) {
+      out.status = TrialStatus::kIntegratorFailure;
+      out.failure_reason = summary.message;
+    } else if (out.cycles.empty() || out.cycles.size() < static_cast<std::size_t>(settings_.cycles)) {
+      if (summary.termination != plant::Termination::kFinalTime) {
+        out.status = TrialStatus::kGuidanceFailure;
+        out.failure_reason = fmt::format("the flight ended early ({}) at t = {:.1f} s",
+                                         plant::ToString(summary.termination), summary.final_state.time_s);
+      }
+    }
+  } catch (const std::exception& e) {
+    out.status = TrialStatus::kException;
+    out.failure_reason = e.what();
+  }
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace corridor::guidance

@@ -1,0 +1,66 @@
+#pragma once
+// Closed-loop reference-tracking guidance against the CVODE plant (Wang 2018,
+// chapter 6): offline tracking (the reference is optimized once at the entry
+// interface, then only tracked) and online tracking (Algorithm 6.3: every
+// cycle one reference SOCP from the current state to the target over the
+// remaining horizon, linearized about the previous cycle's reference, then
+// the tracking QCQP).
+//
+// Guidance flies kG cycles over [t0, tf]; each cycle spans `intervals per
+// cycle` grid steps, so the problem at cycle k (0-based) has
+// intervals_per_cycle * (kG - k) intervals. The tracking solution is applied
+// on [t_k, t_k+1] as a piecewise-linear bank command through the rate-limited
+// actuator. The plant flies the true (dispersed) environment; guidance uses
+// nominal models and the navigated state (true state plus the navigation
+// error of the cycle). When a convex solve fails, guidance keeps flying the
+// last good command (and keeps the last good reference) and records a
+// fallback; a trial never crashes.
+
+#include <memory>
+
+#include "core/guidance/guidance.h"
+#include "core/guidance/tracking.h"
+#include "core/scp/scp.h"
+
+namespace corridor::guidance {
+
+struct ClosedLoopSettings {
+  int cycles = 20;               // kG
+  int intervals_per_cycle = 20;
+  TrackingSettings tracking;
+  // The per-cycle reference SOCP of online guidance (its objective, trust
+  // region and solver settings; the grid and iteration count are set per cycle).
+  scp::ScpSettings reference;
+  void Validate() const;
+};
+
+// Reads a `guidance:` block (mode, cycles, intervals_per_cycle, tracking
+// weights, error tolerance, objective). Unknown keys throw InputError.
+ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::ScpSettings& base);
+
+class ClosedLoopGuidance final : public Guidance {
+ public:
+  // `reference` is the trajectory optimized at the entry interface with the
+  // nominal models (offline: tracked as is; online: the first linearization).
+  ClosedLoopGuidance(const mission::Mission& mission, std::shared_ptr<const models::EntryModel> model,
+                     ClosedLoopSettings settings, bool online, scp::NodeTrajectory reference);
+  std::string Name() const override { return online_ ? "online" : "offline"; }
+  TrialOutcome Fly(const TrialSetup& setup) const override;
+  const scp::NodeTrajectory& reference() const { return reference_; }
+
+ private:
+  const mission::Mission& mission_;
+  std::shared_ptr<const models::EntryModel> model_;
+  ClosedLoopSettings settings_;
+  bool online_;
+  scp::NodeTrajectory reference_;
+};
+
+// Optimizes the nominal reference for a mission (the mission's optimizer
+// settings, or `settings`), for both guidance modes. Throws std::runtime_error
+// when the optimization does not produce a usable trajectory.
+scp::NodeTrajectory OptimizeReference(const mission::Mission& mission,
+                                      const models::EntryModel& model,
+                                      const scp::ScpSettings& settings);
+
+}  // namespace corridor::guidance

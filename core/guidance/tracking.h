@@ -1,0 +1,73 @@
+#pragma once
+// Optimal tracking guidance (Wang 2018, Problems 6.1 and 6.2): a convex QCQP
+// over the remaining horizon that steers the state error about a reference.
+//
+// With the reference (x_r, u_r) on a grid over [t_k, tf] and the error
+// dx = x - x_r, du = u - u_r, the linear time-varying error dynamics
+//   dx' = A(x_r) dx + B du       (A with the rotation terms, B = e7)
+// are discretized by the trapezoidal rule, including the reference's own
+// trapezoidal defect so that the linear model reproduces the nonlinear one
+// along the reference. The QCQP
+//   minimize   dx_M' P dx_M + sum_i w_i dt (dx_i' Q dx_i + R du_i^2)
+// (states dimensionless, dt in the dimensionless time unit, the bank-rate
+// error du in rad/s)
+//   subject to dx_0 = x(t_k) - x_r(t_k), the error dynamics,
+//              linearized path constraints p(x_r) + grad p . dx <= p_max,
+//              |sigma_r + dsigma| <= sigma_max, |u_r + du| <= u_max,
+//              |dsigma| <= the bank-error bound,
+//              ||dx_i ./ epsilon|| <= 1 (the state-error tolerance),
+// is solved as an SOCP through Corridor's solver (rotated-cone epigraphs of
+// the quadratic terms). Its bank history is applied on [t_k, t_k+1].
+
+#include <optional>
+
+#include "core/mission/mission.h"
+#include "core/scp/scp.h"
+
+namespace corridor::guidance {
+
+struct TrackingSettings {
+  // P. The seed uses 50 I in its own (unstated) units; with the states in the
+  // optimizer's dimensionless units and R on the bank rate in rad/s, 50 leaves
+  // an 87 km miss under offline tracking of the Table 6.1 case 1
+  // dispersions; 500 about 13 km, while larger weights (5000: 7 km) make
+  // online guidance trade the dynamic-pressure limit for the target under
+  // case 2 (see README, "Guidance").
+  double terminal_weight = 500.0;
+  double state_weight = 1.0;      // Q = I
+  double control_weight = 1.0;    // R = 1
+  // The state-error tolerance epsilon of the six flight states, in user units
+  // (the bank entry is ignored: see bank_error_max_deg).
+  scp::StateVectorSi error_tolerance = {20e3, 5.0, 5.0, 1000.0, 20.0, 30.0, 90.0};
+  // The bank-error bound |dsigma| <= bank_error_max_deg, which keeps the
+  // correction where the linearization about the reference holds.
+  double bank_error_max_deg = 20.0;
+  // Path constraints are softened with a slack s_i >= 0 per node
+  // (p / p_max <= 1 + s_i) penalized by this weight, so the QCQP stays
+  // feasible when a dispersion makes a limit unattainable and then minimizes
+  // the excess instead of failing.
+  double path_slack_weight = 1e3;
+  socp::Settings solver;
+  void Validate() const;
+};
+
+// `reference` resampled linearly onto `intervals` equal steps over [t0, tf].
+scp::NodeTrajectory Resample(const scp::NodeTrajectory& reference, double t0_s, double tf_s,
+                             int intervals);
+
+struct TrackingResult {
+  socp::Status status = socp::Status::kUnsolved;
+  bool usable = false;
+  int iterations = 0;
+  double solve_time_s = 0.0;
+  scp::NodeTrajectory plan;  // reference + correction on the tracking grid
+};
+
+// Solves the tracking QCQP from the (navigated) state `x_now` (dimensionless
+// 7-state, bank included) about `reference`, which must already be on the
+// tracking grid starting at the current time.
+TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTrajectory& reference,
+                             const models::Vector7& x_now, const mission::Limits& limits,
+                             const TrackingSettings& settings);
+
+}  // namespace corridor::guidance

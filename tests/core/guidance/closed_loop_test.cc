@@ -1,0 +1,187 @@
+// Tests of core/guidance/closed_loop.cc (and tracking.cc): Wang (2018)
+// chapter 6 flown against the CVODE plant. Every check reads the plant's own
+// trajectory, never the optimizer's prediction.
+#include "core/guidance/closed_loop.h"
+
+#include <gtest/gtest.h>
+
+#include "core/guidance/mission_change.h"
+#include "core/scp/verification.h"
+#include "dispersions/dispersion_set.h"
+
+namespace corridor::guidance {
+namespace {
+
+const std::string kMission = std::string(CORRIDOR_SOURCE_DIR) + "/configs/missions/rlv-entry.yaml";
+
+// The nominal reference is optimized once for the whole suite.
+class ClosedLoop : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    mission_ = new mission::Mission(mission::LoadMission(kMission));
+    model_ = std::make_shared<const models::EntryModel>(mission_->model);
+    settings_ = new ClosedLoopSettings();
+    settings_->reference = scp::ParseScpSettings(*mission_->optimizer);
+    reference_ = new scp::NodeTrajectory(OptimizeReference(*mission_, *model_, settings_->reference));
+  }
+  static void TearDownTestSuite() {
+    delete reference_;
+    delete settings_;
+    delete mission_;
+    model_.reset();
+  }
+
+  // A trial flying the named dispersion set's trial 0.
+  static TrialSetup Setup(const std::string& dispersion) {
+    TrialSetup s;
+    s.initial_state = mission_->entry;
+    if (dispersion.empty()) return s;
+    const dispersions::TrialInputs in = dispersions::NamedDispersionSet(dispersion)->Sample(7, 0, 1);
+    const dispersions::StateDelta d = in.InitialStateDelta();
+    s.initial_state.altitude_m += d.altitude_m;
+    s.initial_state.longitude_deg += d.longitude_deg;
+    s.initial_state.latitude_deg += d.latitude_deg;
+    s.initial_state.speed_m_s += d.speed_m_s;
+    s.initial_state.flight_path_deg += d.flight_path_deg;
+    s.initial_state.heading_deg += d.heading_deg;
+    s.environment.density_multiplier = in.DensityMultiplier();
+    s.environment.lift_multiplier = in.LiftMultiplier();
+    s.environment.drag_multiplier = in.DragMultiplier();
+    if (!in.navigation.empty()) {
+      const dispersions::NavigationErrorModel nav = in.navigation;
+      s.navigation_error = [nav](int cycle) {
+        const dispersions::StateDelta e = nav.At(7, 0, static_cast<std::uint64_t>(cycle));
+        return StateError{e.altitude_m, e.longitude_deg, e.latitude_deg,
+                          e.speed_m_s,  e.flight_path_deg, e.heading_deg};
+      };
+    }
+    return s;
+  }
+
+  static TrialOutcome FlyClosed(bool online, const TrialSetup& setup) {
+    const ClosedLoopGuidance g(*mission_, model_, *settings_, online, *reference_);
+    return g.Fly(setup);
+  }
+
+  static TrialOutcome FlyReferenceOpenLoop(const TrialSetup& setup) {
+    const OpenLoopGuidance g(*mission_, model_, scp::BankCommandOf(*reference_, model_->scaling()));
+    return g.Fly(setup);
+  }
+
+  // The best heat-rate margin any bank history can reach in this environment:
+  // full lift up through the first heat pulse.
+  static double FullLiftUpHeatMargin(const TrialSetup& setup) {
+    const OpenLoopGuidance g(*mission_, model_, plant::BankCommand::Constant(0.0));
+    return g.Fly(setup).report.margin_heat_rate;
+  }
+
+  static void ExpectReachesTarget(const TrialOutcome& o, const mission::Target& t, double miss_m) {
+    const plant::FlightState& f = o.report.flight.final_state;
+    EXPECT_EQ(o.report.flight.termination, plant::Termination::kFinalTime);
+    EXPECT_LT(o.report.miss_distance_m, miss_m);
+    EXPECT_NEAR(f.altitude_m, t.altitude_m, 1500.0);
+    EXPECT_NEAR(f.flight_path_deg, t.flight_path_deg, 1.5);
+    EXPECT_NEAR(std::remainder(f.heading_deg - t.heading_deg, 360.0), 0.0, 1.5);
+    // The stored trajectory is the plant's: its last sample is the final state.
+    ASSERT_GT(o.trajectory.size(), 100u);
+    EXPECT_DOUBLE_EQ(o.trajectory.altitude_m.back(), f.altitude_m);
+  }
+
+  static mission::Mission* mission_;
+  static std::shared_ptr<const models::EntryModel> model_;
+  static ClosedLoopSettings* settings_;
+  static scp::NodeTrajectory* reference_;
+};
+
+mission::Mission* ClosedLoop::mission_ = nullptr;
+std::shared_ptr<const models::EntryModel> ClosedLoop::model_;
+ClosedLoopSettings* ClosedLoop::settings_ = nullptr;
+scp::NodeTrajectory* ClosedLoop::reference_ = nullptr;
+
+TEST_F(ClosedLoop, OpenLoopReferenceViolatesLimitsUnderCase2) {
+  const TrialOutcome o = FlyReferenceOpenLoop(Setup("case2"));
+  EXPECT_LT(o.report.margin_heat_rate, -0.03);
+  EXPECT_LT(o.report.margin_dynamic_pressure, -0.03);
+  EXPECT_GT(o.report.miss_distance_m, 50e3);
+}
+
+TEST_F(ClosedLoop, OfflineTrackingHoldsLimitsAndReachesTargetUnderCase1) {
+  const TrialSetup setup = Setup("case1");
+  const TrialOutcome open = FlyReferenceOpenLoop(setup);
+  const TrialOutcome o = FlyClosed(false, setup);
+  EXPECT_EQ(o.status, TrialStatus::kOk) << o.failure_reason;
+  EXPECT_GE(o.report.margin_heat_rate, 0.0);
+  EXPECT_GE(o.report.margin_dynamic_pressure, 0.0);
+  EXPECT_GE(o.report.margin_normal_load, 0.0);
+  ExpectReachesTarget(o, mission_->target, 15e3);
+  EXPECT_LT(o.report.miss_distance_m, 0.25 * open.report.miss_distance_m);
+  EXPECT_EQ(o.cycles.size(), 20u);
+}
+
+TEST_F(ClosedLoop, OnlineTrackingReachesTargetUnderCase1And2) {
+  for (const char* name : {"case1", "case2"}) {
+    const TrialSetup setup = Setup(name);
+    const TrialOutcome o = FlyClosed(true, setup);
+    ExpectReachesTarget(o, mission_->target, 5e3);
+    EXPECT_GE(o.report.margin_dynamic_pressure, -0.01) << name;
+    EXPECT_GE(o.report.margin_normal_load, -0.01) << name;
+    // Under case 2 no bank history can hold the first heat pulse (full lift
+    // up peaks above the limit); guidance stays within 3 % of that bound.
+    const double best = FullLiftUpHeatMargin(setup);
+    if (best >= 0.0) {
+      EXPECT_GE(o.report.margin_heat_rate, 0.0) << name;
+    } else {
+      EXPECT_GE(o.report.margin_heat_rate, best - 0.03) << name;
+    }
+    for (const CycleRecord& c : o.cycles) {
+      EXPECT_FALSE(c.reference_status.empty());
+      EXPECT_GT(c.tracking_solve_s, 0.0);
+    }
+  }
+}
+
+TEST_F(ClosedLoop, OnlineGuidanceRetargetsForMissionChanges) {
+  for (const char* name : {"case1", "case2", "case3", "case4"}) {
+    TrialSetup setup = Setup("");
+    setup.mission_change = NamedMissionChange(name, mission_->target);
+    ASSERT_TRUE(setup.mission_change);
+    const TrialOutcome o = FlyClosed(true, setup);
+    ExpectReachesTarget(o, setup.mission_change->target, 10e3);
+    EXPECT_GE(o.report.margin_heat_rate, -0.01) << name;
+    EXPECT_GE(o.report.margin_dynamic_pressure, -0.01) << name;
+    EXPECT_GE(o.report.margin_normal_load, -0.01) << name;
+  }
+}
+
+TEST_F(ClosedLoop, OnlineGuidanceReachesTargetWithNavigationErrors) {
+  const TrialSetup setup = Setup("table6_1_online");
+  ASSERT_TRUE(static_cast<bool>(setup.navigation_error));
+  const TrialOutcome o = FlyClosed(true, setup);
+  ExpectReachesTarget(o, mission_->target, 15e3);
+}
+
+TEST(Tracking, ResampleInterpolatesLinearly) {
+  scp::NodeTrajectory t;
+  t.time_s = {0.0, 10.0, 20.0};
+  t.x = {models::Vector7::Zero(), models::Vector7::Constant(1.0), models::Vector7::Constant(3.0)};
+  t.u = {0.0, 1.0, 3.0};
+  const scp::NodeTrajectory r = Resample(t, 5.0, 20.0, 3);
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_DOUBLE_EQ(r.time_s[1], 10.0);
+  EXPECT_DOUBLE_EQ(r.x[0][0], 0.5);
+  EXPECT_DOUBLE_EQ(r.x[2][3], 2.0);
+  EXPECT_DOUBLE_EQ(r.u[3], 3.0);
+}
+
+TEST(MissionChange, Table62Cases) {
+  const mission::Target base;
+  EXPECT_DOUBLE_EQ(NamedMissionChange("case1", base)->target.longitude_deg, 14.0);
+  EXPECT_DOUBLE_EQ(NamedMissionChange("case2", base)->target.altitude_m, 24000.0);
+  EXPECT_DOUBLE_EQ(NamedMissionChange("case3", base)->time_s, 720.0);
+  EXPECT_DOUBLE_EQ(NamedMissionChange("case4", base)->target.latitude_deg, 71.0);
+  EXPECT_DOUBLE_EQ(NamedMissionChange("case4", base)->target.heading_deg, base.heading_deg);
+  EXPECT_FALSE(NamedMissionChange("case5", base));
+}
+
+}  // namespace
+}  // namespace corridor::guidance
