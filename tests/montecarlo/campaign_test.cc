@@ -99,20 +99,19 @@ TEST(Campaign, BadFilesNameFileLineAndField) {
   ExpectInputError(CampaignText(10, "all", "pseudo_random", -4), 4, "seed");
 }
 
-TEST(Campaign, UnavailableGuidanceModeIsAClearInputError) {
+TEST(Campaign, ClosedLoopGuidanceSettingsAreValidated) {
   ScratchDir dir("mode");
   std::string text = CampaignText(10);
-  text.replace(text.find("{mode: open-loop, bank_deg: 40}"), 31, "{mode: offline}");
+  text.replace(text.find("{mode: open-loop, bank_deg: 40}"), 31, "{mode: offline, cycles: 0}");
   const CampaignConfig c = LoadCampaign(WriteCampaign(dir, "c.yaml", text));
   EXPECT_EQ(c.guidance_mode, "offline");
+  // The guidance block is checked before the reference is optimized.
   try {
     MakeGuidance(c, c.mission);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("guidance mode 'offline' is not available in this build"),
-              std::string::npos)
-        << e.what();
-    EXPECT_EQ(e.field(), "guidance.mode");
+    EXPECT_NE(e.field().find("cycles"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("c.yaml"), std::string::npos) << e.what();
   }
 }
 
