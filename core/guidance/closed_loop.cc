@@ -24,7 +24,7 @@ void ClosedLoopSettings::Validate() const {
 
 ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::ScpSettings& base) {
   node.ExpectOnly({"mode", "cycles", "intervals_per_cycle", "terminal_weight", "state_weight",
-                   "control_weight", "error_tolerance", "bank_error_max_deg", "path_slack_weight",
+                   "control_weight", "error_tolerance", "bank_error_max_deg", "path_slack_weight", "export_directory",
                    "objective", "bank_deg"});
   ClosedLoopSettings s;
   s.reference = base;
@@ -37,6 +37,7 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
       node.GetDoubleIn("bank_error_max_deg", 1e-3, 180.0, s.tracking.bank_error_max_deg);
   s.tracking.path_slack_weight =
       node.GetDoubleIn("path_slack_weight", 1e-6, 1e12, s.tracking.path_slack_weight);
+  s.tracking.export_directory = node.GetString("export_directory", "");
   if (node.Has("error_tolerance")) {
     const ConfigNode e = node.Child("error_tolerance");
     e.ExpectOnly({"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s", "flight_path_deg",

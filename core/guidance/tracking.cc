@@ -6,6 +6,9 @@
 #include <cmath>
 
 #include "core/common/error.h"
+#include "core/solver/cbf.h"
+
+#include <filesystem>
 
 namespace corridor::guidance {
 
@@ -179,6 +182,11 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
 
   TrackingResult out;
   const socp::Result r = socp::Solve(prob, settings.solver);
+  if (!settings.export_directory.empty() && r.status != socp::Status::kOptimal) {
+    std::filesystem::create_directories(settings.export_directory);
+    socp::WriteCbfFile(socp::FromProblem(prob),
+                       fmt::format("{}/tracking_t{:07.1f}.cbf", settings.export_directory, ref.time_s[0]));
+  }
   out.status = r.status;
   out.iterations = r.iterations;
   out.solve_time_s = r.setup_time_s + r.solve_time_s;

@@ -48,6 +48,10 @@ struct TrackingSettings {
   // the excess instead of failing.
   double path_slack_weight = 1e3;
   socp::Settings solver;
+  // When set, every tracking problem that does not end "optimal" is written
+  // there as CBF (tracking_t<time>.cbf) so that it can be replayed with
+  // `corridor socp`.
+  std::string export_directory;
   void Validate() const;
 };
 
