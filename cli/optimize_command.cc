@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -52,6 +53,13 @@ int RunOptimize(const OptimizeArgs& args) {
       throw InputError("command line", 0, "--nodes", "expected an integer in [4, 5000]");
     }
     settings.intervals = *args.nodes;
+  }
+  if (!args.export_dir.empty()) {
+    std::error_code ec;
+    if (std::filesystem::exists(args.export_dir, ec) && !std::filesystem::is_directory(args.export_dir, ec)) {
+      throw InputError("command line", 0, "--export-socp",
+                       fmt::format("'{}' exists and is not a directory", args.export_dir));
+    }
   }
   settings.export_directory = args.export_dir;
   OutputFile out(args.out_path);

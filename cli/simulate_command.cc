@@ -28,9 +28,25 @@ struct SimulateArgs {
   std::string out_path;
   std::string dispersion;
   std::string mission_change;
-  std::uint64_t seed = 0;
+  std::string seed = "0";
   bool json = false;
 };
+
+// A seed is a decimal integer in [0, 2^64 - 1].
+std::uint64_t ParseSeed(const std::string& text) {
+  const bool digits = !text.empty() && text.size() <= 20 &&
+                      text.find_first_not_of("0123456789") == std::string::npos;
+  if (digits) {
+    try {
+      std::size_t used = 0;
+      const unsigned long long v = std::stoull(text, &used, 10);
+      if (used == text.size()) return static_cast<std::uint64_t>(v);
+    } catch (const std::exception&) {
+    }
+  }
+  throw InputError("command line", 0, "--seed",
+                   fmt::format("expected an integer in [0, 18446744073709551615], found '{}'", text));
+}
 
 nlohmann::json CyclesJson(const std::vector<guidance::CycleRecord>& cycles) {
   nlohmann::json out = nlohmann::json::array();
@@ -54,7 +70,7 @@ int RunSimulate(const SimulateArgs& args) {
   if (args.bank_deg && args.guidance != "open-loop") {
     throw InputError("command line", 0, "--bank-deg", "only applies to --guidance open-loop");
   }
-  if (args.bank_deg && std::abs(*args.bank_deg) > 180.0) {
+  if (args.bank_deg && !(std::abs(*args.bank_deg) <= 180.0)) {
     throw InputError("command line", 0, "--bank-deg", "expected a bank angle in [-180, 180] deg");
   }
   // The dispersed trial: a named set (case1, case2, table6_1, ...) or a file,
@@ -84,7 +100,7 @@ int RunSimulate(const SimulateArgs& args) {
                      return s;
                    }();
   OutputFile out(args.out_path);  // validates the path before the flight
-  const dispersions::TrialInputs inputs = set.Sample(args.seed, 0, 1);
+  const dispersions::TrialInputs inputs = set.Sample(ParseSeed(args.seed), 0, 1);
   const guidance::TrialSetup setup = montecarlo::MakeTrialSetup(m, inputs, change);
 
   auto model = std::make_shared<const models::EntryModel>(m.model);

@@ -74,8 +74,14 @@ void ConfigNode::ExpectOnly(std::initializer_list<const char*> allowed) const {
 
 void ConfigNode::ExpectOnly(const std::vector<std::string>& allowed) const {
   ExpectMap();
+  std::vector<std::string> seen;
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+      const int key_line = kv.first.Mark().line >= 0 ? kv.first.Mark().line + 1 : line();
+      throw InputError(source_, key_line, ChildPath(key), "duplicate key (given more than once)");
+    }
+    seen.push_back(key);
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       const int key_line = kv.first.Mark().line >= 0 ? kv.first.Mark().line + 1 : line();
       throw InputError(source_, key_line, ChildPath(key),

@@ -1,0 +1,50 @@
+// Benchmark of core/guidance/closed_loop.cc: time per guidance cycle (the
+// reference SOCP of online guidance and the tracking QCQP) across a flight
+// under the Table 6.1 case 1 dispersions.
+#include <benchmark/benchmark.h>
+
+#include "core/guidance/closed_loop.h"
+#include "dispersions/dispersion_set.h"
+
+namespace corridor::guidance {
+namespace {
+
+void BM_GuidedFlight(benchmark::State& state) {
+  const bool online = state.range(0) == 1;
+  static const mission::Mission m =
+      mission::LoadMission(std::string(CORRIDOR_SOURCE_DIR) + "/configs/missions/rlv-entry.yaml");
+  static const auto model = std::make_shared<const models::EntryModel>(m.model);
+  ClosedLoopSettings settings;
+  settings.reference = scp::ParseScpSettings(*m.optimizer);
+  static const scp::NodeTrajectory reference = OptimizeReference(m, *model, settings.reference);
+  const ClosedLoopGuidance g(m, model, settings, online, reference);
+  TrialSetup setup;
+  setup.initial_state = m.entry;
+  setup.environment.density_multiplier = 1.05;
+  setup.environment.lift_multiplier = 1.05;
+  setup.environment.drag_multiplier = 1.05;
+  TrialOutcome o;
+  for (auto _ : state) {
+    o = g.Fly(setup);
+    benchmark::DoNotOptimize(o);
+  }
+  double ref_max = 0, ref_total = 0, trk_max = 0, trk_total = 0, first = 0;
+  for (const CycleRecord& c : o.cycles) {
+    ref_max = std::max(ref_max, c.reference_solve_s);
+    trk_max = std::max(trk_max, c.tracking_solve_s);
+    ref_total += c.reference_solve_s;
+    trk_total += c.tracking_solve_s;
+  }
+  if (!o.cycles.empty()) first = o.cycles.front().reference_solve_s + o.cycles.front().tracking_solve_s;
+  const double n = std::max<double>(1.0, static_cast<double>(o.cycles.size()));
+  state.counters["cycles"] = n;
+  state.counters["first_cycle_s"] = first;
+  state.counters["mean_cycle_s"] = (ref_total + trk_total) / n;
+  state.counters["max_reference_s"] = ref_max;
+  state.counters["max_tracking_s"] = trk_max;
+  state.SetLabel(online ? "online" : "offline");
+}
+BENCHMARK(BM_GuidedFlight)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+}  // namespace corridor::guidance
