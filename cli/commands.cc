@@ -11,8 +11,9 @@
 namespace corridor::cli {
 
 int Main(int argc, char** argv) {
-  CLI::App app{"Corridor: Monte Carlo dispersion and robustness analysis for hypersonic entry "
-               "guidance by convex optimization"};
+  CLI::App app{
+      "Corridor: Monte Carlo dispersion and robustness analysis for hypersonic entry "
+      "guidance by convex optimization"};
   app.set_version_flag("--version", std::string("corridor ") + kVersion);
   app.require_subcommand(1);
   app.fallthrough(false);

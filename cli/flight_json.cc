@@ -7,16 +7,19 @@ namespace corridor::cli {
 nlohmann::json FlightJson(const mission::Mission& mission, const mission::FlightReport& r) {
   using nlohmann::json;
   const plant::FlightState& f = r.flight.final_state;
-  const double seed_time_unit_s = mission.model.planet.radius_m > 0
-                                      ? models::Scaling(mission.model.planet).time_s()
-                                      : 1.0;
+  const double seed_time_unit_s =
+      mission.model.planet.radius_m > 0 ? models::Scaling(mission.model.planet).time_s() : 1.0;
   json j;
   j["status"] = plant::ToString(r.flight.termination);
   if (!r.flight.message.empty()) j["message"] = r.flight.message;
-  j["final"] = {{"time_s", f.time_s},           {"altitude_m", f.altitude_m},
-                {"longitude_deg", f.longitude_deg}, {"latitude_deg", f.latitude_deg},
-                {"speed_m_s", f.speed_m_s},     {"flight_path_deg", f.flight_path_deg},
-                {"heading_deg", f.heading_deg}, {"bank_deg", f.bank_deg}};
+  j["final"] = {{"time_s", f.time_s},
+                {"altitude_m", f.altitude_m},
+                {"longitude_deg", f.longitude_deg},
+                {"latitude_deg", f.latitude_deg},
+                {"speed_m_s", f.speed_m_s},
+                {"flight_path_deg", f.flight_path_deg},
+                {"heading_deg", f.heading_deg},
+                {"bank_deg", f.bank_deg}};
   j["peaks"] = {{"heat_rate_W_m2", r.flight.heat_rate_W_m2.value},
                 {"dynamic_pressure_Pa", r.flight.dynamic_pressure_Pa.value},
                 {"normal_load_g", r.flight.normal_load_g.value}};
@@ -45,8 +48,9 @@ std::string FlightText(const mission::Mission& mission, const mission::FlightRep
   s += fmt::format("final time       {:.3f} s\n", f.time_s);
   s += fmt::format("final altitude   {:.1f} m (target {:.1f} m)\n", f.altitude_m,
                    mission.target.altitude_m);
-  s += fmt::format("final lon/lat    {:.4f} / {:.4f} deg (target {:.4f} / {:.4f})\n", f.longitude_deg,
-                   f.latitude_deg, mission.target.longitude_deg, mission.target.latitude_deg);
+  s += fmt::format("final lon/lat    {:.4f} / {:.4f} deg (target {:.4f} / {:.4f})\n",
+                   f.longitude_deg, f.latitude_deg, mission.target.longitude_deg,
+                   mission.target.latitude_deg);
   s += fmt::format("final speed      {:.2f} m/s\n", f.speed_m_s);
   s += fmt::format("final gamma/psi  {:.4f} / {:.4f} deg\n", f.flight_path_deg, f.heading_deg);
   s += fmt::format("miss distance    {:.1f} m\n", r.miss_distance_m);

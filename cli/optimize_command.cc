@@ -32,16 +32,21 @@ struct OptimizeArgs {
 };
 
 nlohmann::json StateJson(const plant::FlightState& f) {
-  return {{"time_s", f.time_s},           {"altitude_m", f.altitude_m},
-          {"longitude_deg", f.longitude_deg}, {"latitude_deg", f.latitude_deg},
-          {"speed_m_s", f.speed_m_s},     {"flight_path_deg", f.flight_path_deg},
-          {"heading_deg", f.heading_deg}, {"bank_deg", f.bank_deg}};
+  return {{"time_s", f.time_s},
+          {"altitude_m", f.altitude_m},
+          {"longitude_deg", f.longitude_deg},
+          {"latitude_deg", f.latitude_deg},
+          {"speed_m_s", f.speed_m_s},
+          {"flight_path_deg", f.flight_path_deg},
+          {"heading_deg", f.heading_deg},
+          {"bank_deg", f.bank_deg}};
 }
 
 int RunOptimize(const OptimizeArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const mission::Mission m = mission::LoadMission(args.mission_path);
-  scp::ScpSettings settings = m.optimizer ? scp::ParseScpSettings(*m.optimizer) : scp::ScpSettings{};
+  scp::ScpSettings settings =
+      m.optimizer ? scp::ParseScpSettings(*m.optimizer) : scp::ScpSettings{};
   if (!args.objective.empty()) {
     settings.objective = scp::ParseObjective(args.objective, "command line", "--objective");
   }
@@ -56,7 +61,8 @@ int RunOptimize(const OptimizeArgs& args) {
   }
   if (!args.export_dir.empty()) {
     std::error_code ec;
-    if (std::filesystem::exists(args.export_dir, ec) && !std::filesystem::is_directory(args.export_dir, ec)) {
+    if (std::filesystem::exists(args.export_dir, ec) &&
+        !std::filesystem::is_directory(args.export_dir, ec)) {
       throw InputError("command line", 0, "--export-socp",
                        fmt::format("'{}' exists and is not a directory", args.export_dir));
     }
@@ -67,7 +73,8 @@ int RunOptimize(const OptimizeArgs& args) {
   const scp::ScpProblem problem = scp::ProblemFromMission(m, model.scaling());
   const scp::ScpResult result = scp::Optimize(model, problem, settings);
   const scp::Verification v = scp::Verify(m, model, result);
-  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double total_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   if (out.enabled()) {
     h5::File file = h5::File::Create(out.temporary_path());
@@ -80,7 +87,8 @@ int RunOptimize(const OptimizeArgs& args) {
     io::WriteTrajectory(file, "/trajectory", scp::ToTrajectory(model, result.trajectory));
     file.OpenGroup("/trajectory").SetAttribute("source", "optimizer (transcription nodes)");
     io::WriteTrajectory(file, "/propagated", v.propagated_trajectory);
-    file.OpenGroup("/propagated").SetAttribute("source", "CVODE plant flying the optimal bank history");
+    file.OpenGroup("/propagated")
+        .SetAttribute("source", "CVODE plant flying the optimal bank history");
     file.Close();
     out.Commit();
   }
@@ -133,9 +141,10 @@ int RunOptimize(const OptimizeArgs& args) {
   if (args.json) {
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << fmt::format("optimization     {} ({}, {} intervals) after {} iterations, {:.2f} s\n",
-                             scp::ToString(result.status), scp::ToString(settings.algorithm),
-                             settings.intervals, result.iterations, result.total_time_s);
+    std::cout << fmt::format(
+        "optimization     {} ({}, {} intervals) after {} iterations, {:.2f} s\n",
+        scp::ToString(result.status), scp::ToString(settings.algorithm), settings.intervals,
+        result.iterations, result.total_time_s);
     if (!result.message.empty()) std::cout << "                 " << result.message << "\n";
     std::cout << fmt::format("objective        {} = {:.6g} {}\n", scp::ToString(settings.objective),
                              result.objective_value,
@@ -157,7 +166,8 @@ void RegisterOptimize(CLI::App& app, Action& action) {
   CLI::App* cmd = app.add_subcommand(
       "optimize", "Optimize an entry trajectory by sequential convex programming and verify it");
   cmd->add_option("mission", args->mission_path, "Mission file (YAML)")->required();
-  cmd->add_option("--objective", args->objective, "min-final-speed | max-final-speed | min-heat-load")
+  cmd->add_option("--objective", args->objective,
+                  "min-final-speed | max-final-speed | min-heat-load")
       ->check(CLI::IsMember({"min-final-speed", "max-final-speed", "min-heat-load"}));
   cmd->add_option("--algorithm", args->algorithm, "basic | line-search | trust-region")
       ->check(CLI::IsMember({"basic", "line-search", "trust-region"}));

@@ -44,8 +44,9 @@ std::uint64_t ParseSeed(const std::string& text) {
     } catch (const std::exception&) {
     }
   }
-  throw InputError("command line", 0, "--seed",
-                   fmt::format("expected an integer in [0, 18446744073709551615], found '{}'", text));
+  throw InputError(
+      "command line", 0, "--seed",
+      fmt::format("expected an integer in [0, 18446744073709551615], found '{}'", text));
 }
 
 nlohmann::json CyclesJson(const std::vector<guidance::CycleRecord>& cycles) {
@@ -77,7 +78,8 @@ int RunSimulate(const SimulateArgs& args) {
   // sampled as trial 0 of --seed.
   dispersions::DispersionSet set;
   if (!args.dispersion.empty()) {
-    std::optional<dispersions::DispersionSet> named = dispersions::NamedDispersionSet(args.dispersion);
+    std::optional<dispersions::DispersionSet> named =
+        dispersions::NamedDispersionSet(args.dispersion);
     set = named ? *named : dispersions::LoadDispersionFile(args.dispersion);
   }
   std::optional<guidance::MissionChange> change;
@@ -93,12 +95,11 @@ int RunSimulate(const SimulateArgs& args) {
   const scp::ScpSettings optimizer =
       m.optimizer ? scp::ParseScpSettings(*m.optimizer) : scp::ScpSettings{};
   const guidance::ClosedLoopSettings loop =
-      m.guidance ? guidance::ParseClosedLoopSettings(*m.guidance, optimizer)
-                 : [&] {
-                     guidance::ClosedLoopSettings s;
-                     s.reference = optimizer;
-                     return s;
-                   }();
+      m.guidance ? guidance::ParseClosedLoopSettings(*m.guidance, optimizer) : [&] {
+        guidance::ClosedLoopSettings s;
+        s.reference = optimizer;
+        return s;
+      }();
   OutputFile out(args.out_path);  // validates the path before the flight
   const dispersions::TrialInputs inputs = set.Sample(ParseSeed(args.seed), 0, 1);
   const guidance::TrialSetup setup = montecarlo::MakeTrialSetup(m, inputs, change);
@@ -107,8 +108,8 @@ int RunSimulate(const SimulateArgs& args) {
   std::unique_ptr<guidance::Guidance> law;
   double optimize_s = 0.0;
   if (args.guidance == "open-loop" && args.bank_deg) {
-    law = std::make_unique<guidance::OpenLoopGuidance>(m, model,
-                                                       plant::BankCommand::Constant(*args.bank_deg));
+    law = std::make_unique<guidance::OpenLoopGuidance>(
+        m, model, plant::BankCommand::Constant(*args.bank_deg));
   } else {
     // The nominal reference, optimized at the entry interface.
     const auto t = std::chrono::steady_clock::now();
@@ -118,8 +119,8 @@ int RunSimulate(const SimulateArgs& args) {
       law = std::make_unique<guidance::OpenLoopGuidance>(
           m, model, scp::BankCommandOf(reference, model->scaling()));
     } else {
-      law = std::make_unique<guidance::ClosedLoopGuidance>(m, model, loop, args.guidance == "online",
-                                                           std::move(reference));
+      law = std::make_unique<guidance::ClosedLoopGuidance>(
+          m, model, loop, args.guidance == "online", std::move(reference));
     }
   }
   const guidance::TrialOutcome outcome = law->Fly(setup);
@@ -165,16 +166,19 @@ int RunSimulate(const SimulateArgs& args) {
     if (change) flown.target = change->target;
     std::cout << fmt::format("guidance         {} ({})\n", args.guidance,
                              guidance::ToString(outcome.status));
-    if (!outcome.failure_reason.empty()) std::cout << "                 " << outcome.failure_reason << "\n";
+    if (!outcome.failure_reason.empty())
+      std::cout << "                 " << outcome.failure_reason << "\n";
     std::cout << FlightText(flown, outcome.report);
     if (!outcome.cycles.empty()) {
-      std::cout << fmt::format("guidance cycles  {}, solver calls {}, failures {}, max solve {:.3f} s\n",
-                               outcome.cycles.size(), outcome.solver_calls, outcome.solver_failures,
-                               outcome.solver_time_max_s);
+      std::cout << fmt::format(
+          "guidance cycles  {}, solver calls {}, failures {}, max solve {:.3f} s\n",
+          outcome.cycles.size(), outcome.solver_calls, outcome.solver_failures,
+          outcome.solver_time_max_s);
     }
     if (out.enabled()) std::cout << "trajectory       " << args.out_path << "\n";
   }
-  return outcome.status == guidance::TrialStatus::kOk || outcome.status == guidance::TrialStatus::kFallback
+  return outcome.status == guidance::TrialStatus::kOk ||
+                 outcome.status == guidance::TrialStatus::kFallback
              ? kExitOk
              : kExitRuntimeFailure;
 }
@@ -189,10 +193,12 @@ void RegisterSimulate(CLI::App& app, Action& action) {
   cmd->add_option("--guidance", args->guidance, "Guidance mode")
       ->check(CLI::IsMember({"open-loop", "offline", "online"}));
   cmd->add_option("--bank-deg", args->bank_deg, "Constant bank angle for open-loop flight (deg)");
-  cmd->add_option("--dispersion", args->dispersion,
-                  "Dispersed trial: case1 | case2 | table6_1 | table6_1_online | a dispersions YAML file");
-  cmd->add_option("--mission-change", args->mission_change,
-                  "New target in flight (online guidance): case1..case4 (Table 6.2) or a YAML file");
+  cmd->add_option(
+      "--dispersion", args->dispersion,
+      "Dispersed trial: case1 | case2 | table6_1 | table6_1_online | a dispersions YAML file");
+  cmd->add_option(
+      "--mission-change", args->mission_change,
+      "New target in flight (online guidance): case1..case4 (Table 6.2) or a YAML file");
   cmd->add_option("--seed", args->seed, "Seed of the sampled dispersions (trial 0 of this seed)");
   cmd->add_option("--out", args->out_path, "Write the trajectory to this HDF5 file");
   cmd->add_flag("--json", args->json, "Print the flight summary as one JSON object on stdout");

@@ -124,7 +124,8 @@ double ConfigNode::AsDouble() const {
   } catch (const YAML::Exception&) {
     Fail(fmt::format("expected a number, found {}", Describe(node_)));
   }
-  if (!std::isfinite(value)) Fail(fmt::format("expected a finite number, found {}", Describe(node_)));
+  if (!std::isfinite(value))
+    Fail(fmt::format("expected a finite number, found {}", Describe(node_)));
   return value;
 }
 

@@ -14,7 +14,8 @@ using models::kDegToRad;
 using models::kRadToDeg;
 
 void ClosedLoopSettings::Validate() const {
-  if (cycles < 1 || cycles > 1000) throw ApiError("ClosedLoopSettings: cycles must be in [1, 1000]");
+  if (cycles < 1 || cycles > 1000)
+    throw ApiError("ClosedLoopSettings: cycles must be in [1, 1000]");
   if (intervals_per_cycle < 1 || intervals_per_cycle > 1000) {
     throw ApiError("ClosedLoopSettings: intervals_per_cycle must be in [1, 1000]");
   }
@@ -24,15 +25,18 @@ void ClosedLoopSettings::Validate() const {
 
 ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::ScpSettings& base) {
   node.ExpectOnly({"mode", "cycles", "intervals_per_cycle", "terminal_weight", "state_weight",
-                   "control_weight", "error_tolerance", "bank_error_max_deg", "path_slack_weight", "export_directory",
-                   "objective", "bank_deg"});
+                   "control_weight", "error_tolerance", "bank_error_max_deg", "path_slack_weight",
+                   "export_directory", "objective", "bank_deg"});
   ClosedLoopSettings s;
   s.reference = base;
   s.cycles = static_cast<int>(node.GetIntIn("cycles", 1, 1000, s.cycles));
-  s.intervals_per_cycle = static_cast<int>(node.GetIntIn("intervals_per_cycle", 1, 1000, s.intervals_per_cycle));
-  s.tracking.terminal_weight = node.GetDoubleIn("terminal_weight", 0.0, 1e9, s.tracking.terminal_weight);
+  s.intervals_per_cycle =
+      static_cast<int>(node.GetIntIn("intervals_per_cycle", 1, 1000, s.intervals_per_cycle));
+  s.tracking.terminal_weight =
+      node.GetDoubleIn("terminal_weight", 0.0, 1e9, s.tracking.terminal_weight);
   s.tracking.state_weight = node.GetDoubleIn("state_weight", 0.0, 1e9, s.tracking.state_weight);
-  s.tracking.control_weight = node.GetDoubleIn("control_weight", 1e-12, 1e9, s.tracking.control_weight);
+  s.tracking.control_weight =
+      node.GetDoubleIn("control_weight", 1e-12, 1e9, s.tracking.control_weight);
   s.tracking.bank_error_max_deg =
       node.GetDoubleIn("bank_error_max_deg", 1e-3, 180.0, s.tracking.bank_error_max_deg);
   s.tracking.path_slack_weight =
@@ -42,21 +46,25 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
     const ConfigNode e = node.Child("error_tolerance");
     e.ExpectOnly({"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s", "flight_path_deg",
                   "heading_deg", "bank_deg"});
-    const char* names[7] = {"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s",
-                            "flight_path_deg", "heading_deg", "bank_deg"};
+    const char* names[7] = {"altitude_m",      "longitude_deg", "latitude_deg", "speed_m_s",
+                            "flight_path_deg", "heading_deg",   "bank_deg"};
     for (std::size_t j = 0; j < 7; ++j) {
-      s.tracking.error_tolerance[j] = e.GetDoubleIn(names[j], 1e-9, 1e9, s.tracking.error_tolerance[j]);
+      s.tracking.error_tolerance[j] =
+          e.GetDoubleIn(names[j], 1e-9, 1e9, s.tracking.error_tolerance[j]);
     }
   }
   if (node.Has("objective")) {
-    s.reference.objective = scp::ParseObjective(node.GetString("objective"), node.source(), "guidance.objective");
+    s.reference.objective =
+        scp::ParseObjective(node.GetString("objective"), node.source(), "guidance.objective");
   }
   return s;
 }
 
-scp::NodeTrajectory OptimizeReference(const mission::Mission& mission, const models::EntryModel& model,
+scp::NodeTrajectory OptimizeReference(const mission::Mission& mission,
+                                      const models::EntryModel& model,
                                       const scp::ScpSettings& settings) {
-  const scp::ScpResult r = scp::Optimize(model, scp::ProblemFromMission(mission, model.scaling()), settings);
+  const scp::ScpResult r =
+      scp::Optimize(model, scp::ProblemFromMission(mission, model.scaling()), settings);
   if (r.status == scp::ScpStatus::kSolverFailure || r.trajectory.size() < 2) {
     throw std::runtime_error(fmt::format("reference optimization failed: {}", r.message));
   }
@@ -156,7 +164,8 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
         }
       }
       const scp::NodeTrajectory grid = Resample(reference, tk, tf, intervals);
-      const TrackingResult tr = SolveTracking(model, grid, x_nav, mission_.limits, settings_.tracking);
+      const TrackingResult tr =
+          SolveTracking(model, grid, x_nav, mission_.limits, settings_.tracking);
       ++out.solver_calls;
       rec.tracking_solve_s = tr.solve_time_s;
       rec.tracking_iterations = tr.iterations;
@@ -183,11 +192,13 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
     if (!summary.ok()) {
       out.status = TrialStatus::kIntegratorFailure;
       out.failure_reason = summary.message;
-    } else if (out.cycles.empty() || out.cycles.size() < static_cast<std::size_t>(settings_.cycles)) {
+    } else if (out.cycles.empty() ||
+               out.cycles.size() < static_cast<std::size_t>(settings_.cycles)) {
       if (summary.termination != plant::Termination::kFinalTime) {
         out.status = TrialStatus::kGuidanceFailure;
-        out.failure_reason = fmt::format("the flight ended early ({}) at t = {:.1f} s",
-                                         plant::ToString(summary.termination), summary.final_state.time_s);
+        out.failure_reason =
+            fmt::format("the flight ended early ({}) at t = {:.1f} s",
+                        plant::ToString(summary.termination), summary.final_state.time_s);
       }
     }
   } catch (const std::exception& e) {

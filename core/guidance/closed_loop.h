@@ -25,7 +25,7 @@
 namespace corridor::guidance {
 
 struct ClosedLoopSettings {
-  int cycles = 20;               // kG
+  int cycles = 20;  // kG
   int intervals_per_cycle = 20;
   TrackingSettings tracking;
   // The per-cycle reference SOCP of online guidance (its objective, trust
@@ -42,8 +42,9 @@ class ClosedLoopGuidance final : public Guidance {
  public:
   // `reference` is the trajectory optimized at the entry interface with the
   // nominal models (offline: tracked as is; online: the first linearization).
-  ClosedLoopGuidance(const mission::Mission& mission, std::shared_ptr<const models::EntryModel> model,
-                     ClosedLoopSettings settings, bool online, scp::NodeTrajectory reference);
+  ClosedLoopGuidance(const mission::Mission& mission,
+                     std::shared_ptr<const models::EntryModel> model, ClosedLoopSettings settings,
+                     bool online, scp::NodeTrajectory reference);
   std::string Name() const override { return online_ ? "online" : "offline"; }
   TrialOutcome Fly(const TrialSetup& setup) const override;
   const scp::NodeTrajectory& reference() const { return reference_; }

@@ -7,11 +7,16 @@ namespace corridor::guidance {
 
 const char* ToString(TrialStatus status) {
   switch (status) {
-    case TrialStatus::kOk: return "ok";
-    case TrialStatus::kIntegratorFailure: return "integrator_failure";
-    case TrialStatus::kGuidanceFailure: return "guidance_failure";
-    case TrialStatus::kException: return "exception";
-    case TrialStatus::kFallback: return "fallback";
+    case TrialStatus::kOk:
+      return "ok";
+    case TrialStatus::kIntegratorFailure:
+      return "integrator_failure";
+    case TrialStatus::kGuidanceFailure:
+      return "guidance_failure";
+    case TrialStatus::kException:
+      return "exception";
+    case TrialStatus::kFallback:
+      return "fallback";
   }
   return "unknown";
 }

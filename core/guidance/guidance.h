@@ -32,8 +32,8 @@ struct MissionChange {
 };
 
 struct TrialSetup {
-  plant::FlightState initial_state;             // the dispersed entry state, as flown
-  models::EnvironmentDispersion environment;    // the true environment the plant flies
+  plant::FlightState initial_state;           // the dispersed entry state, as flown
+  models::EnvironmentDispersion environment;  // the true environment the plant flies
   // The navigation error at guidance cycle k (empty: perfect knowledge).
   std::function<StateError(int cycle)> navigation_error;
   std::optional<MissionChange> mission_change;
@@ -53,13 +53,13 @@ const char* ToString(TrialStatus status);
 struct CycleRecord {
   int cycle = 0;
   double time_s = 0.0;
-  double reference_solve_s = 0.0;   // SOCP reference update (online), 0 otherwise
+  double reference_solve_s = 0.0;  // SOCP reference update (online), 0 otherwise
   int reference_iterations = 0;
-  std::string reference_status;     // solver status, or "" when not solved
-  double tracking_solve_s = 0.0;    // tracking QCQP
+  std::string reference_status;   // solver status, or "" when not solved
+  double tracking_solve_s = 0.0;  // tracking QCQP
   int tracking_iterations = 0;
   std::string tracking_status;
-  bool fallback = false;            // guidance kept the last good command
+  bool fallback = false;  // guidance kept the last good command
 };
 
 struct TrialOutcome {

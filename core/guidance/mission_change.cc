@@ -2,7 +2,8 @@
 
 namespace corridor::guidance {
 
-std::optional<MissionChange> NamedMissionChange(const std::string& name, const mission::Target& base) {
+std::optional<MissionChange> NamedMissionChange(const std::string& name,
+                                                const mission::Target& base) {
   MissionChange c;
   c.name = name;
   c.target = base;
@@ -39,7 +40,8 @@ MissionChange ParseMissionChange(const ConfigNode& node, const mission::Mission&
   c.target.altitude_m = t.GetDoubleIn("altitude_m", 0.0, m.entry.altitude_m, c.target.altitude_m);
   c.target.longitude_deg = t.GetDoubleIn("longitude_deg", -360.0, 360.0, c.target.longitude_deg);
   c.target.latitude_deg = t.GetDoubleIn("latitude_deg", -89.0, 89.0, c.target.latitude_deg);
-  c.target.flight_path_deg = t.GetDoubleIn("flight_path_deg", -89.0, 89.0, c.target.flight_path_deg);
+  c.target.flight_path_deg =
+      t.GetDoubleIn("flight_path_deg", -89.0, 89.0, c.target.flight_path_deg);
   c.target.heading_deg = t.GetDoubleIn("heading_deg", -360.0, 360.0, c.target.heading_deg);
   return c;
 }

@@ -14,7 +14,8 @@ namespace corridor::guidance {
 //   case3  720 s  h_f = 24 km, phi_f = 69 deg
 //   case4  720 s  theta_f = 10 deg, phi_f = 71 deg
 // Returns nullopt for an unknown name.
-std::optional<MissionChange> NamedMissionChange(const std::string& name, const mission::Target& base);
+std::optional<MissionChange> NamedMissionChange(const std::string& name,
+                                                const mission::Target& base);
 
 // A mission change from YAML: {name, time_s, target: {altitude_m, longitude_deg,
 // latitude_deg, flight_path_deg, heading_deg}} where target fields default to

@@ -22,14 +22,17 @@ void TrackingSettings::Validate() const {
   for (double e : error_tolerance) {
     if (!(e > 0.0)) throw ApiError("TrackingSettings: error_tolerance entries must be positive");
   }
-  if (!(bank_error_max_deg > 0.0)) throw ApiError("TrackingSettings: bank_error_max_deg must be positive");
-  if (!(path_slack_weight > 0.0)) throw ApiError("TrackingSettings: path_slack_weight must be positive");
+  if (!(bank_error_max_deg > 0.0))
+    throw ApiError("TrackingSettings: bank_error_max_deg must be positive");
+  if (!(path_slack_weight > 0.0))
+    throw ApiError("TrackingSettings: path_slack_weight must be positive");
   solver.Validate();
 }
 
 scp::NodeTrajectory Resample(const scp::NodeTrajectory& reference, double t0_s, double tf_s,
                              int intervals) {
-  if (reference.size() < 2 || intervals < 1) throw ApiError("Resample: needs 2+ nodes and 1+ intervals");
+  if (reference.size() < 2 || intervals < 1)
+    throw ApiError("Resample: needs 2+ nodes and 1+ intervals");
   scp::NodeTrajectory out;
   const double dt = (tf_s - t0_s) / intervals;
   std::size_t k = 0;
@@ -109,7 +112,8 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
     const auto k = static_cast<std::size_t>(i);
     const models::PathValues p = model.Path(ref.x[k]);
     const double values[3] = {p.heat_rate_W_m2, p.dynamic_pressure_Pa, p.normal_load_g};
-    const Vector7* grads[3] = {&p.heat_rate_gradient, &p.dynamic_pressure_gradient, &p.normal_load_gradient};
+    const Vector7* grads[3] = {&p.heat_rate_gradient, &p.dynamic_pressure_gradient,
+                               &p.normal_load_gradient};
     for (int c = 0; c < 3; ++c) {
       le({{DX(i, models::kR), (*grads[c])[models::kR] / lim[c]},
           {DX(i, models::kV), (*grads[c])[models::kV] / lim[c]},
@@ -184,8 +188,9 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   const socp::Result r = socp::Solve(prob, settings.solver);
   if (!settings.export_directory.empty() && r.status != socp::Status::kOptimal) {
     std::filesystem::create_directories(settings.export_directory);
-    socp::WriteCbfFile(socp::FromProblem(prob),
-                       fmt::format("{}/tracking_t{:07.1f}.cbf", settings.export_directory, ref.time_s[0]));
+    socp::WriteCbfFile(
+        socp::FromProblem(prob),
+        fmt::format("{}/tracking_t{:07.1f}.cbf", settings.export_directory, ref.time_s[0]));
   }
   out.status = r.status;
   out.iterations = r.iterations;

@@ -34,8 +34,8 @@ struct TrackingSettings {
   // online guidance trade the dynamic-pressure limit for the target under
   // case 2 (see README, "Guidance").
   double terminal_weight = 500.0;
-  double state_weight = 1.0;      // Q = I
-  double control_weight = 1.0;    // R = 1
+  double state_weight = 1.0;    // Q = I
+  double control_weight = 1.0;  // R = 1
   // The state-error tolerance epsilon of the six flight states, in user units
   // (the bank entry is ignored: see bank_error_max_deg).
   scp::StateVectorSi error_tolerance = {20e3, 5.0, 5.0, 1000.0, 20.0, 30.0, 90.0};

@@ -22,11 +22,10 @@ plant::Trajectory ReadTrajectory(const h5::Location& location, const std::string
   bool first = true;
   // Columns() lists the contract's names in order; each is read into the
   // member of the same position.
-  std::vector<double>* members[] = {&out.time_s,          &out.altitude_m,     &out.longitude_deg,
-                                    &out.latitude_deg,    &out.speed_m_s,      &out.flight_path_deg,
-                                    &out.heading_deg,     &out.bank_deg,       &out.bank_rate_deg_s,
-                                    &out.heat_rate_W_m2,  &out.dynamic_pressure_Pa,
-                                    &out.normal_load_g};
+  std::vector<double>* members[] = {
+      &out.time_s,          &out.altitude_m,      &out.longitude_deg,       &out.latitude_deg,
+      &out.speed_m_s,       &out.flight_path_deg, &out.heading_deg,         &out.bank_deg,
+      &out.bank_rate_deg_s, &out.heat_rate_W_m2,  &out.dynamic_pressure_Pa, &out.normal_load_g};
   const std::vector<plant::Trajectory::Column> columns = out.Columns();
   for (std::size_t c = 0; c < columns.size(); ++c) {
     const std::string name = columns[c].name;
@@ -36,8 +35,9 @@ plant::Trajectory ReadTrajectory(const h5::Location& location, const std::string
     }
     std::vector<double> values = group.OpenDataset(name).ReadAsDouble();
     if (!first && values.size() != length) {
-      throw InputError(group.file_name(), 0, fmt::format("{}/{}", path, name),
-                       fmt::format("expected {} values like time_s, found {}", length, values.size()));
+      throw InputError(
+          group.file_name(), 0, fmt::format("{}/{}", path, name),
+          fmt::format("expected {} values like time_s, found {}", length, values.size()));
     }
     length = values.size();
     first = false;

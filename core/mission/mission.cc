@@ -16,13 +16,14 @@ models::Planet ParsePlanet(const ConfigNode& node) {
   models::Planet p;
   p.radius_m = node.GetDoubleIn("radius_m", 1e3, 1e9, p.radius_m);
   p.gravity_m_s2 = node.GetDoubleIn("gravity_m_s2", 1e-3, 1e3, p.gravity_m_s2);
-  p.rotation_rate_rad_s = node.GetDoubleIn("rotation_rate_rad_s", -1e-2, 1e-2, p.rotation_rate_rad_s);
+  p.rotation_rate_rad_s =
+      node.GetDoubleIn("rotation_rate_rad_s", -1e-2, 1e-2, p.rotation_rate_rad_s);
   return p;
 }
 
 models::Vehicle ParseVehicle(const ConfigNode& node) {
-  node.ExpectOnly({"mass_kg", "reference_area_m2", "angle_of_attack", "lift_coefficient",
-                   "drag_coefficient"});
+  node.ExpectOnly(
+      {"mass_kg", "reference_area_m2", "angle_of_attack", "lift_coefficient", "drag_coefficient"});
   models::Vehicle v;
   v.mass_kg = node.GetDoubleIn("mass_kg", 1e-3, 1e9);
   v.reference_area_m2 = node.GetDoubleIn("reference_area_m2", 1e-6, 1e6);
@@ -38,7 +39,8 @@ models::Vehicle ParseVehicle(const ConfigNode& node) {
     if (!node.Has(key)) return;
     const ConfigNode list = node.Child(key);
     const std::vector<double> values = list.AsDoubleList();
-    if (values.size() != 3) list.Fail(fmt::format("expected a list of 3 numbers, found {}", values.size()));
+    if (values.size() != 3)
+      list.Fail(fmt::format("expected a list of 3 numbers, found {}", values.size()));
     for (std::size_t i = 0; i < 3; ++i) out[i] = values[i];
   };
   read3("lift_coefficient", a.lift);
@@ -73,7 +75,8 @@ plant::FlightState ParseEntry(const ConfigNode& node) {
 }
 
 Target ParseTarget(const ConfigNode& node) {
-  node.ExpectOnly({"altitude_m", "longitude_deg", "latitude_deg", "flight_path_deg", "heading_deg"});
+  node.ExpectOnly(
+      {"altitude_m", "longitude_deg", "latitude_deg", "flight_path_deg", "heading_deg"});
   Target t;
   t.altitude_m = node.GetDoubleIn("altitude_m", 0.0, 1e6);
   t.longitude_deg = node.GetDoubleIn("longitude_deg", -360.0, 360.0);
@@ -104,16 +107,19 @@ plant::PlantOptions ParsePlant(const ConfigNode& node, const Limits& limits) {
                    "bank_rate_limit_deg_s", "actuator_time_constant_s"});
   plant::PlantOptions o;
   o.bank_rate_limit_deg_s = limits.bank_rate_max_deg_s;
-  o.method = node.GetEnum("method", {"bdf", "adams"}, "bdf") == "bdf" ? plant::IntegrationMethod::kBdf
-                                                                   : plant::IntegrationMethod::kAdams;
+  o.method = node.GetEnum("method", {"bdf", "adams"}, "bdf") == "bdf"
+                 ? plant::IntegrationMethod::kBdf
+                 : plant::IntegrationMethod::kAdams;
   o.relative_tolerance = node.GetDoubleIn("relative_tolerance", 1e-14, 1e-3, o.relative_tolerance);
   o.absolute_tolerance = node.GetDoubleIn("absolute_tolerance", 1e-14, 1e-3, o.absolute_tolerance);
   o.max_steps = static_cast<long>(node.GetIntIn("max_steps", 10, 100000000, o.max_steps));
   o.max_step_s = node.GetDoubleIn("max_step_s", 0.0, 1e6, o.max_step_s);
   o.output_step_s = node.GetDoubleIn("output_step_s", 1e-3, 1e4, o.output_step_s);
   o.altitude_floor_m = node.GetDoubleIn("altitude_floor_m", -1e4, 1e6, o.altitude_floor_m);
-  if (node.Has("target_altitude_m")) o.target_altitude_m = node.GetDoubleIn("target_altitude_m", 0.0, 1e6);
-  o.bank_rate_limit_deg_s = node.GetDoubleIn("bank_rate_limit_deg_s", 1e-3, 1e3, o.bank_rate_limit_deg_s);
+  if (node.Has("target_altitude_m"))
+    o.target_altitude_m = node.GetDoubleIn("target_altitude_m", 0.0, 1e6);
+  o.bank_rate_limit_deg_s =
+      node.GetDoubleIn("bank_rate_limit_deg_s", 1e-3, 1e3, o.bank_rate_limit_deg_s);
   o.actuator_time_constant_s =
       node.GetDoubleIn("actuator_time_constant_s", 1e-3, 100.0, o.actuator_time_constant_s);
   return o;
@@ -137,18 +143,22 @@ Mission ParseMission(const ConfigNode& root, const std::string& text) {
   m.target = ParseTarget(root.Child("target"));
   m.flight_time_s = root.GetDoubleIn("flight_time_s", 1.0, 1e5);
   m.limits = ParseLimits(root.Child("limits"));
-  m.plant = root.Has("plant") ? ParsePlant(root.Child("plant"), m.limits)
-                              : ParsePlant(ConfigNode(YAML::Node(YAML::NodeType::Map), m.source, "plant"), m.limits);
+  m.plant =
+      root.Has("plant")
+          ? ParsePlant(root.Child("plant"), m.limits)
+          : ParsePlant(ConfigNode(YAML::Node(YAML::NodeType::Map), m.source, "plant"), m.limits);
   m.optimizer = root.OptionalChild("optimizer");
   m.guidance = root.OptionalChild("guidance");
   if (m.optimizer) m.optimizer->ExpectMap();
   if (m.guidance) m.guidance->ExpectMap();
   if (m.target.altitude_m >= m.entry.altitude_m) {
-    root.Child("target").FailAt("altitude_m", "the target altitude must be below the entry altitude");
+    root.Child("target").FailAt("altitude_m",
+                                "the target altitude must be below the entry altitude");
   }
   if (std::abs(m.entry.bank_deg) > m.limits.bank_max_deg) {
-    root.Child("entry").FailAt("bank_deg", fmt::format("must lie within +-limits.bank_max_deg ({:g})",
-                                                       m.limits.bank_max_deg));
+    root.Child("entry").FailAt(
+        "bank_deg",
+        fmt::format("must lie within +-limits.bank_max_deg ({:g})", m.limits.bank_max_deg));
   }
   return m;
 }
@@ -177,14 +187,15 @@ FlightReport Evaluate(const Mission& mission, const plant::FlightSummary& flight
   FlightReport r;
   r.flight = flight;
   const plant::FlightState& f = flight.final_state;
-  r.miss_distance_m = GreatCircleDistance_m(mission.model.planet.radius_m, f.longitude_deg,
-                                            f.latitude_deg, mission.target.longitude_deg,
-                                            mission.target.latitude_deg);
+  r.miss_distance_m =
+      GreatCircleDistance_m(mission.model.planet.radius_m, f.longitude_deg, f.latitude_deg,
+                            mission.target.longitude_deg, mission.target.latitude_deg);
   r.altitude_error_m = f.altitude_m - mission.target.altitude_m;
   r.flight_path_error_deg = f.flight_path_deg - mission.target.flight_path_deg;
   r.heading_error_deg = std::remainder(f.heading_deg - mission.target.heading_deg, 360.0);
   r.margin_heat_rate = 1.0 - flight.heat_rate_W_m2.value / mission.limits.heat_rate_W_m2;
-  r.margin_dynamic_pressure = 1.0 - flight.dynamic_pressure_Pa.value / mission.limits.dynamic_pressure_Pa;
+  r.margin_dynamic_pressure =
+      1.0 - flight.dynamic_pressure_Pa.value / mission.limits.dynamic_pressure_Pa;
   r.margin_normal_load = 1.0 - flight.normal_load_g.value / mission.limits.normal_load_g;
   return r;
 }

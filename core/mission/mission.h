@@ -64,10 +64,10 @@ double GreatCircleDistance_m(double radius_m, double lon1_deg, double lat1_deg, 
 // negative means violated) of the three path constraints.
 struct FlightReport {
   plant::FlightSummary flight;
-  double miss_distance_m = 0.0;          // ground distance from the target
-  double altitude_error_m = 0.0;         // final minus target
+  double miss_distance_m = 0.0;   // ground distance from the target
+  double altitude_error_m = 0.0;  // final minus target
   double flight_path_error_deg = 0.0;
-  double heading_error_deg = 0.0;        // wrapped to (-180, 180]
+  double heading_error_deg = 0.0;  // wrapped to (-180, 180]
   double margin_heat_rate = 0.0;
   double margin_dynamic_pressure = 0.0;
   double margin_normal_load = 0.0;

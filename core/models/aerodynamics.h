@@ -14,10 +14,10 @@ namespace corridor::models {
 
 struct AeroCoefficients {
   double alpha_deg = 0.0;
-  double lift = 0.0;                  // CL
-  double drag = 0.0;                  // CD
-  double lift_speed_gradient = 0.0;   // dCL/dV, per (m/s)
-  double drag_speed_gradient = 0.0;   // dCD/dV, per (m/s)
+  double lift = 0.0;                 // CL
+  double drag = 0.0;                 // CD
+  double lift_speed_gradient = 0.0;  // dCL/dV, per (m/s)
+  double drag_speed_gradient = 0.0;  // dCD/dV, per (m/s)
 };
 
 struct AeroModelParameters {

@@ -11,10 +11,10 @@ namespace corridor::models {
 namespace {
 
 // U.S. Standard Atmosphere 1976 constants.
-constexpr double kEarthRadiusUs76_m = 6356766.0;  // r0 for geopotential altitude
-constexpr double kG0 = 9.80665;                    // m/s^2
-constexpr double kGasConstant = 8.31432;           // R*, J/(mol K) (the standard's value)
-constexpr double kMolarMass0 = 28.9644e-3;         // M0, kg/mol
+constexpr double kEarthRadiusUs76_m = 6356766.0;           // r0 for geopotential altitude
+constexpr double kG0 = 9.80665;                            // m/s^2
+constexpr double kGasConstant = 8.31432;                   // R*, J/(mol K) (the standard's value)
+constexpr double kMolarMass0 = 28.9644e-3;                 // M0, kg/mol
 constexpr double kGmr = kG0 * kMolarMass0 / kGasConstant;  // K/m
 
 struct Layer {
@@ -74,7 +74,8 @@ constexpr std::array<double, 8> kUpperDensities{3.416e-6, 1.393e-6, 5.604e-7, 9.
 ExponentialAtmosphere::ExponentialAtmosphere(double density0_kg_m3, double scale_height_m)
     : density0_kg_m3_(density0_kg_m3), scale_height_m_(scale_height_m) {
   if (!(density0_kg_m3 > 0.0)) throw ApiError("ExponentialAtmosphere: density0 must be positive");
-  if (!(scale_height_m > 0.0)) throw ApiError("ExponentialAtmosphere: scale height must be positive");
+  if (!(scale_height_m > 0.0))
+    throw ApiError("ExponentialAtmosphere: scale height must be positive");
 }
 
 DensitySample ExponentialAtmosphere::Evaluate(double altitude_m) const {
@@ -89,7 +90,8 @@ std::string ExponentialAtmosphere::Describe() const {
 double Us76Atmosphere::LowerTemperatureK(double altitude_m) {
   const double h = Geopotential(altitude_m);
   const std::size_t i = LayerIndex(h);
-  return LayerBases()[i].temperature_K + kLayers[i].lapse_K_m * (h - kLayers[i].base_geopotential_m);
+  return LayerBases()[i].temperature_K +
+         kLayers[i].lapse_K_m * (h - kLayers[i].base_geopotential_m);
 }
 
 DensitySample Us76Atmosphere::EvaluateLower(double altitude_m) const {
@@ -99,9 +101,10 @@ DensitySample Us76Atmosphere::EvaluateLower(double altitude_m) const {
   const LayerBase& base = LayerBases()[i];
   const double dh = h - layer.base_geopotential_m;
   const double t = base.temperature_K + layer.lapse_K_m * dh;
-  const double p = layer.lapse_K_m == 0.0
-                       ? base.pressure_Pa * std::exp(-kGmr * dh / base.temperature_K)
-                       : base.pressure_Pa * std::pow(base.temperature_K / t, kGmr / layer.lapse_K_m);
+  const double p =
+      layer.lapse_K_m == 0.0
+          ? base.pressure_Pa * std::exp(-kGmr * dh / base.temperature_K)
+          : base.pressure_Pa * std::pow(base.temperature_K / t, kGmr / layer.lapse_K_m);
   const double rho = p * kMolarMass0 / (kGasConstant * t);
   // d ln(rho)/dH = -(g0 M0 / R* + L) / T ; dH/dz = (r0 / (r0 + z))^2.
   const double dlnrho_dH = -(kGmr + layer.lapse_K_m) / t;
@@ -182,7 +185,7 @@ std::shared_ptr<const AtmosphereModel> MakeUs76Atmosphere() {
 }
 
 std::shared_ptr<const AtmosphereModel> MakeExponentialAtmosphere(double density0_kg_m3,
-                                                                  double scale_height_m) {
+                                                                 double scale_height_m) {
   return std::make_shared<ExponentialAtmosphere>(density0_kg_m3, scale_height_m);
 }
 

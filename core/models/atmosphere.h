@@ -76,6 +76,6 @@ class Us76Atmosphere final : public AtmosphereModel {
 // Builds the named model ("us76" or "exponential").
 std::shared_ptr<const AtmosphereModel> MakeUs76Atmosphere();
 std::shared_ptr<const AtmosphereModel> MakeExponentialAtmosphere(double density0_kg_m3,
-                                                                  double scale_height_m);
+                                                                 double scale_height_m);
 
 }  // namespace corridor::models

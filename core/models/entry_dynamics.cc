@@ -38,7 +38,8 @@ struct Forces {
     const double mult = env.DensityMultiplier(altitude_m);
     // d(altitude_m)/dr = R0. The profile multiplier's own slope is not
     // differentiated: only the plant uses dispersed environments.
-    const T rho = Chain(ds.density_kg_m3 * mult, ds.density_gradient_kg_m4 * mult * s.length_m(), r);
+    const T rho =
+        Chain(ds.density_kg_m3 * mult, ds.density_gradient_kg_m4 * mult * s.length_m(), r);
     const AeroCoefficients c = model.config().vehicle.aero.Evaluate(s.SpeedToSi(ValueOf(v)));
     const T cl = Chain(c.lift * env.lift_multiplier,
                        c.lift_speed_gradient * env.lift_multiplier * s.speed_m_s(), v);
@@ -69,8 +70,8 @@ void DriftTerms(const T& r, const T& phi, const T& v, const T& gamma, const T& p
 
 // The Coriolis and centripetal terms of Eqs. 5.4-5.6.
 template <typename T>
-void RotationTermsT(double omega, const T& r, const T& phi, const T& v, const T& gamma, const T& psi,
-                    T out[6]) {
+void RotationTermsT(double omega, const T& r, const T& phi, const T& v, const T& gamma,
+                    const T& psi, T out[6]) {
   using std::cos;
   using std::sin;
   using std::tan;
@@ -83,7 +84,8 @@ void RotationTermsT(double omega, const T& r, const T& phi, const T& v, const T&
   out[kPhi] = T(0.0);
   out[kV] = w2 * r * cphi * (sg * cphi - cg * sphi * cpsi);
   out[kGamma] = 2.0 * omega * cphi * spsi + w2 * r * cphi * (cg * cphi + sg * sphi * cpsi) / v;
-  out[kPsi] = -2.0 * omega * (tan(gamma) * cpsi * cphi - sphi) + w2 * r * sphi * cphi * spsi / (v * cg);
+  out[kPsi] =
+      -2.0 * omega * (tan(gamma) * cpsi * cphi - sphi) + w2 * r * sphi * cphi * spsi / (v * cg);
 }
 
 }  // namespace
@@ -189,7 +191,8 @@ PathValues EntryModel::Path(const Vector7& x, const EnvironmentDispersion& env) 
   const double dcl = c.lift_speed_gradient * env.lift_multiplier;
   const double dcd = c.drag_speed_gradient * env.drag_multiplier;
   const double cr = std::sqrt(cl * cl + cd * cd);
-  const double k = config_.vehicle.reference_area_m2 / (config_.vehicle.mass_kg * s.acceleration_m_s2());
+  const double k =
+      config_.vehicle.reference_area_m2 / (config_.vehicle.mass_kg * s.acceleration_m_s2());
   p.normal_load_g = k * p.dynamic_pressure_Pa * cr;
   p.normal_load_gradient[kR] = k * p.dynamic_pressure_gradient[kR] * cr;
   p.normal_load_gradient[kV] = k * (p.dynamic_pressure_gradient[kV] * cr +

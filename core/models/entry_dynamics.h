@@ -63,7 +63,8 @@ class EntryModel {
 
   // Full plant dynamics (Eqs. 5.1-5.6), rotation included, at bank `bank_rad`,
   // flown in the environment `env` (multipliers on density, CL and CD).
-  Vector6 PlantDerivatives(const Vector6& x, double bank_rad, const EnvironmentDispersion& env) const;
+  Vector6 PlantDerivatives(const Vector6& x, double bank_rad,
+                           const EnvironmentDispersion& env) const;
 
   // Optimizer model x' = f(x) + B u + f_Omega(x) (Eqs. 5.18-5.20), nominal
   // environment. f excludes the planet-rotation terms; its 7th component is 0

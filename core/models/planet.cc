@@ -7,7 +7,8 @@ namespace corridor::models {
 void Planet::Validate() const {
   if (!(radius_m > 0.0)) throw ApiError("Planet: radius_m must be positive");
   if (!(gravity_m_s2 > 0.0)) throw ApiError("Planet: gravity_m_s2 must be positive");
-  if (!std::isfinite(rotation_rate_rad_s)) throw ApiError("Planet: rotation_rate_rad_s must be finite");
+  if (!std::isfinite(rotation_rate_rad_s))
+    throw ApiError("Planet: rotation_rate_rad_s must be finite");
 }
 
 Scaling::Scaling(const Planet& planet)

@@ -16,8 +16,8 @@ inline constexpr double kRadToDeg = 180.0 / kPi;
 
 // A spherical, uniformly rotating planet.
 struct Planet {
-  double radius_m = 6378.0e3;               // R0: reference radius, also the altitude datum
-  double gravity_m_s2 = 9.81;               // g0: gravitational acceleration at R0
+  double radius_m = 6378.0e3;                 // R0: reference radius, also the altitude datum
+  double gravity_m_s2 = 9.81;                 // g0: gravitational acceleration at R0
   double rotation_rate_rad_s = 7.2921159e-5;  // Omega: sidereal rotation rate
 
   // Validates the constants; throws ApiError when one is not positive (rotation may be zero).
@@ -36,7 +36,9 @@ class Scaling {
   // Dimensionless planet rotation rate Omega sqrt(R0/g0).
   double rotation_rate() const { return rotation_; }
 
-  double RadiusFromAltitude(double altitude_m) const { return (length_m_ + altitude_m) / length_m_; }
+  double RadiusFromAltitude(double altitude_m) const {
+    return (length_m_ + altitude_m) / length_m_;
+  }
   double AltitudeFromRadius(double radius) const { return radius * length_m_ - length_m_; }
   double SpeedToScaled(double speed_m_s) const { return speed_m_s / speed_m_s_; }
   double SpeedToSi(double speed) const { return speed * speed_m_s_; }

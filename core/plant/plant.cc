@@ -27,17 +27,29 @@ constexpr int kSigmaIndex = 6;
 constexpr int kHeatLoadIndex = 7;
 constexpr double kHeatLoadUnit_J_m2 = 1e6;
 
-enum Root : int { kRootFloor = 0, kRootTarget, kRootHeatPeak, kRootPressurePeak, kRootLoadPeak, kRoots };
+enum Root : int {
+  kRootFloor = 0,
+  kRootTarget,
+  kRootHeatPeak,
+  kRootPressurePeak,
+  kRootLoadPeak,
+  kRoots
+};
 
 }  // namespace
 
 const char* ToString(Termination t) {
   switch (t) {
-    case Termination::kRunning: return "running";
-    case Termination::kFinalTime: return "final_time";
-    case Termination::kAltitudeFloor: return "altitude_floor";
-    case Termination::kTargetAltitude: return "target_altitude";
-    case Termination::kFailed: return "integrator_failure";
+    case Termination::kRunning:
+      return "running";
+    case Termination::kFinalTime:
+      return "final_time";
+    case Termination::kAltitudeFloor:
+      return "altitude_floor";
+    case Termination::kTargetAltitude:
+      return "target_altitude";
+    case Termination::kFailed:
+      return "integrator_failure";
   }
   return "unknown";
 }
@@ -56,7 +68,8 @@ void PlantOptions::Validate() const {
   if (!(bank_rate_limit_deg_s > 0.0)) fail("bank_rate_limit_deg_s must be positive");
   if (!(actuator_time_constant_s > 0.0)) fail("actuator_time_constant_s must be positive");
   if (!std::isfinite(altitude_floor_m)) fail("altitude_floor_m must be finite");
-  if (target_altitude_m && !std::isfinite(*target_altitude_m)) fail("target_altitude_m must be finite");
+  if (target_altitude_m && !std::isfinite(*target_altitude_m))
+    fail("target_altitude_m must be finite");
 }
 
 // CVODE state owned by one Plant: context, vector, solver memory and the
@@ -77,8 +90,8 @@ struct Plant::Impl {
   bool initialized = false;
   std::string last_error;
   double time_scale_s = 1.0;
-  double rate_limit = 0.0;  // rad per dimensionless time
-  double tau = 1.0;         // dimensionless
+  double rate_limit = 0.0;        // rad per dimensionless time
+  double tau = 1.0;               // dimensionless
   long steps_before_restart = 0;  // CVODE's counters restart with CVodeReInit
   long rhs_before_restart = 0;
 
@@ -171,7 +184,8 @@ void ErrorCallback(int error_code, const char* module, const char* function, cha
 }
 
 void Check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(fmt::format("CVODE setup failed in {} (flag {})", what, flag));
+  if (flag < 0)
+    throw std::runtime_error(fmt::format("CVODE setup failed in {} (flag {})", what, flag));
 }
 
 }  // namespace
@@ -210,11 +224,13 @@ Plant::Plant(const models::EntryModel& model, const models::EnvironmentDispersio
   if (options_.method == IntegrationMethod::kBdf) {
     m.matrix = SUNDenseMatrix(kStates, kStates, m.context);
     m.linear_solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
-    if (!m.matrix || !m.linear_solver) throw std::runtime_error("CVODE: dense solver allocation failed");
+    if (!m.matrix || !m.linear_solver)
+      throw std::runtime_error("CVODE: dense solver allocation failed");
     Check(CVodeSetLinearSolver(m.cvode, m.linear_solver, m.matrix), "CVodeSetLinearSolver");
   } else {
     m.nonlinear_solver = SUNNonlinSol_FixedPoint(m.y, 0, m.context);
-    if (!m.nonlinear_solver) throw std::runtime_error("CVODE: fixed-point solver allocation failed");
+    if (!m.nonlinear_solver)
+      throw std::runtime_error("CVODE: fixed-point solver allocation failed");
     Check(CVodeSetNonlinearSolver(m.cvode, m.nonlinear_solver), "CVodeSetNonlinearSolver");
   }
   Check(CVodeRootInit(m.cvode, kRoots, RootCallback), "CVodeRootInit");
@@ -304,8 +320,8 @@ Termination Plant::Advance(double end_time_s, const BankCommand& command, bool i
       const double* y = N_VGetArrayPointer(m.y);
       if (flag < 0) {
         termination_ = Termination::kFailed;
-        message_ = m.last_error.empty() ? fmt::format("CVODE failed with flag {}", flag)
-                                        : m.last_error;
+        message_ =
+            m.last_error.empty() ? fmt::format("CVODE failed with flag {}", flag) : m.last_error;
         message_ += fmt::format(" at t = {:.3f} s", sc.TimeToSi(m.t));
         sample(m.t, y);
         return termination_;

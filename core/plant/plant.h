@@ -38,11 +38,11 @@ enum class IntegrationMethod { kAdams, kBdf };
 struct PlantOptions {
   IntegrationMethod method = IntegrationMethod::kBdf;
   double relative_tolerance = 1e-10;
-  double absolute_tolerance = 1e-10;  // on the dimensionless states
-  long max_steps = 200000;            // per Advance() call
-  double max_step_s = 0.0;            // 0: no limit
-  double output_step_s = 1.0;         // spacing of the stored samples
-  double altitude_floor_m = 0.0;      // the flight stops when it descends through this
+  double absolute_tolerance = 1e-10;        // on the dimensionless states
+  long max_steps = 200000;                  // per Advance() call
+  double max_step_s = 0.0;                  // 0: no limit
+  double output_step_s = 1.0;               // spacing of the stored samples
+  double altitude_floor_m = 0.0;            // the flight stops when it descends through this
   std::optional<double> target_altitude_m;  // stop when descending through it, if set
   double bank_rate_limit_deg_s = 10.0;
   double actuator_time_constant_s = 0.5;

@@ -40,7 +40,7 @@ Vector7 ToScaledPerState(const StateVectorSi& si, const models::Scaling& s) {
 
 StateVectorSi ToSiPerState(const Vector7& v, const models::Scaling& s) {
   return {v[0] * s.length_m(), v[1] * kRadToDeg, v[2] * kRadToDeg, v[3] * s.speed_m_s(),
-          v[4] * kRadToDeg, v[5] * kRadToDeg, v[6] * kRadToDeg};
+          v[4] * kRadToDeg,    v[5] * kRadToDeg, v[6] * kRadToDeg};
 }
 
 // A candidate solution of the transcription: states, controls and the
@@ -48,9 +48,9 @@ StateVectorSi ToSiPerState(const Vector7& v, const models::Scaling& s) {
 struct Iterate {
   std::vector<Vector7> x;
   std::vector<double> u;
-  std::vector<double> slack;       // line search: s_i
-  std::vector<Vector7> nu;         // trust region: virtual controls
-  std::vector<double> eta;         // trust region: ||nu_i|| bounds
+  std::vector<double> slack;  // line search: s_i
+  std::vector<Vector7> nu;    // trust region: virtual controls
+  std::vector<double> eta;    // trust region: ||nu_i|| bounds
 
   Iterate Axpy(double alpha, const Iterate& to) const {  // this + alpha (to - this)
     Iterate r = *this;
@@ -137,7 +137,8 @@ class Transcription {
     terminal_exact_ = true;
     for (int t = 0; t < 5; ++t) {
       const int j = terminal_states[t];
-      const double reach = 0.3 * (settings_.algorithm == Algorithm::kLineSearch ? reach_[j] : delta[j]);
+      const double reach =
+          0.3 * (settings_.algorithm == Algorithm::kLineSearch ? reach_[j] : delta[j]);
       const double from = ref.x.back()[j];
       const double goal = std::clamp(target_[t], from - reach, from + reach);
       if (goal != target_[t]) terminal_exact_ = false;
@@ -162,7 +163,8 @@ class Transcription {
     for (int i = 0; i < n_; ++i) {
       const Matrix7& a0 = jac_[static_cast<std::size_t>(i)];
       const Matrix7& a1 = jac_[static_cast<std::size_t>(i + 1)];
-      const Vector7 c = 0.5 * dt_ * (rhs_[static_cast<std::size_t>(i)] + rhs_[static_cast<std::size_t>(i + 1)]);
+      const Vector7 c =
+          0.5 * dt_ * (rhs_[static_cast<std::size_t>(i)] + rhs_[static_cast<std::size_t>(i + 1)]);
       for (int j = 0; j < 7; ++j) {
         for (int l = 0; l < 7; ++l) {
           eq(X(i, l), -(j == l ? 1.0 : 0.0) - 0.5 * dt_ * a0(j, l));
@@ -228,8 +230,8 @@ class Transcription {
       }
     }
     if (problem_.limits.bank_acceleration_max_deg_s2) {
-      const double accel = *problem_.limits.bank_acceleration_max_deg_s2 * kDegToRad *
-                           s_.time_s() * s_.time_s();
+      const double accel =
+          *problem_.limits.bank_acceleration_max_deg_s2 * kDegToRad * s_.time_s() * s_.time_s();
       for (int i = 0; i < n_; ++i) {
         le({{U(i + 1), 1.0}, {U(i), -1.0}}, accel * dt_);
         le({{U(i + 1), -1.0}, {U(i), 1.0}}, accel * dt_);
@@ -288,8 +290,12 @@ class Transcription {
     }
     prob.objective_constant = 0.0;
     switch (settings_.objective) {
-      case Objective::kMinFinalSpeed: prob.c[X(n_, models::kV)] = 1.0; break;
-      case Objective::kMaxFinalSpeed: prob.c[X(n_, models::kV)] = -1.0; break;
+      case Objective::kMinFinalSpeed:
+        prob.c[X(n_, models::kV)] = 1.0;
+        break;
+      case Objective::kMaxFinalSpeed:
+        prob.c[X(n_, models::kV)] = -1.0;
+        break;
       case Objective::kMinHeatLoad: {
         // Trapezoid of the linearized heat rate (kW/m^2) over dimensionless time.
         for (int i = 0; i < nodes_; ++i) {
@@ -298,14 +304,16 @@ class Transcription {
           const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
           prob.c[X(i, models::kR)] += w * p.heat_rate_gradient[models::kR];
           prob.c[X(i, models::kV)] += w * p.heat_rate_gradient[models::kV];
-          prob.objective_constant += w * (p.heat_rate_W_m2 - p.heat_rate_gradient[models::kR] * xk[models::kR] -
-                                          p.heat_rate_gradient[models::kV] * xk[models::kV]);
+          prob.objective_constant +=
+              w * (p.heat_rate_W_m2 - p.heat_rate_gradient[models::kR] * xk[models::kR] -
+                   p.heat_rate_gradient[models::kV] * xk[models::kV]);
         }
         break;
       }
     }
     if (settings_.algorithm == Algorithm::kLineSearch) prob.c[TS()] = settings_.slack_weight;
-    if (settings_.algorithm == Algorithm::kTrustRegion) prob.c[TETA()] = settings_.virtual_control_weight;
+    if (settings_.algorithm == Algorithm::kTrustRegion)
+      prob.c[TETA()] = settings_.virtual_control_weight;
     prob.A.resize(arow, num_vars_);
     prob.A.setFromTriplets(a.begin(), a.end());
     prob.b = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
@@ -356,9 +364,15 @@ class Transcription {
   double Objective(const Iterate& z) const {
     double j = 0.0;
     switch (settings_.objective) {
-      case Objective::kMinFinalSpeed: j = z.x.back()[models::kV]; break;
-      case Objective::kMaxFinalSpeed: j = -z.x.back()[models::kV]; break;
-      case Objective::kMinHeatLoad: j = HeatLoadSeedUnits(z) * kHeatObjectiveScale; break;
+      case Objective::kMinFinalSpeed:
+        j = z.x.back()[models::kV];
+        break;
+      case Objective::kMaxFinalSpeed:
+        j = -z.x.back()[models::kV];
+        break;
+      case Objective::kMinHeatLoad:
+        j = HeatLoadSeedUnits(z) * kHeatObjectiveScale;
+        break;
     }
     if (!z.slack.empty()) j += settings_.slack_weight * Norm2(z.slack);
     j += settings_.control_regularization * Norm2(z.u);
@@ -432,8 +446,7 @@ class Transcription {
   // conditions are imposed, and while the terminal continuation is active it
   // makes progress toward the target count as a decrease.
   double Merit(const Iterate& z) const {
-    return Objective(z) +
-           settings_.merit_dynamics_weight * (Defects(z).first + TerminalError(z)) +
+    return Objective(z) + settings_.merit_dynamics_weight * (Defects(z).first + TerminalError(z)) +
            settings_.merit_path_weight * PathViolation(z);
   }
 
@@ -470,7 +483,8 @@ class Transcription {
 // (iteration limit or stalled progress) is still used when its residuals are
 // small, since the next linearization corrects it anyway.
 bool Usable(const socp::Result& r) {
-  if (r.status == socp::Status::kOptimal || r.status == socp::Status::kOptimalInaccurate) return true;
+  if (r.status == socp::Status::kOptimal || r.status == socp::Status::kOptimalInaccurate)
+    return true;
   const bool stopped_early =
       r.status == socp::Status::kMaxIterations || r.status == socp::Status::kNumericalError;
   return stopped_early && r.x.size() > 0 && r.x.allFinite() && r.primal_residual <= 1e-6 &&
@@ -481,40 +495,53 @@ bool Usable(const socp::Result& r) {
 
 const char* ToString(Objective objective) {
   switch (objective) {
-    case Objective::kMinFinalSpeed: return "min-final-speed";
-    case Objective::kMaxFinalSpeed: return "max-final-speed";
-    case Objective::kMinHeatLoad: return "min-heat-load";
+    case Objective::kMinFinalSpeed:
+      return "min-final-speed";
+    case Objective::kMaxFinalSpeed:
+      return "max-final-speed";
+    case Objective::kMinHeatLoad:
+      return "min-heat-load";
   }
   return "unknown";
 }
 
 const char* ToString(Algorithm algorithm) {
   switch (algorithm) {
-    case Algorithm::kBasic: return "basic";
-    case Algorithm::kLineSearch: return "line-search";
-    case Algorithm::kTrustRegion: return "trust-region";
+    case Algorithm::kBasic:
+      return "basic";
+    case Algorithm::kLineSearch:
+      return "line-search";
+    case Algorithm::kTrustRegion:
+      return "trust-region";
   }
   return "unknown";
 }
 
 const char* ToString(ScpStatus status) {
   switch (status) {
-    case ScpStatus::kConverged: return "converged";
-    case ScpStatus::kMaxIterations: return "max_iterations";
-    case ScpStatus::kSolverFailure: return "solver_failure";
+    case ScpStatus::kConverged:
+      return "converged";
+    case ScpStatus::kMaxIterations:
+      return "max_iterations";
+    case ScpStatus::kSolverFailure:
+      return "solver_failure";
   }
   return "unknown";
 }
 
-Objective ParseObjective(const std::string& name, const std::string& source, const std::string& field) {
-  for (Objective o : {Objective::kMinFinalSpeed, Objective::kMaxFinalSpeed, Objective::kMinHeatLoad}) {
+Objective ParseObjective(const std::string& name, const std::string& source,
+                         const std::string& field) {
+  for (Objective o :
+       {Objective::kMinFinalSpeed, Objective::kMaxFinalSpeed, Objective::kMinHeatLoad}) {
     if (name == ToString(o)) return o;
   }
-  throw InputError(source, 0, field,
-                   fmt::format("expected min-final-speed, max-final-speed or min-heat-load, found '{}'", name));
+  throw InputError(
+      source, 0, field,
+      fmt::format("expected min-final-speed, max-final-speed or min-heat-load, found '{}'", name));
 }
 
-Algorithm ParseAlgorithm(const std::string& name, const std::string& source, const std::string& field) {
+Algorithm ParseAlgorithm(const std::string& name, const std::string& source,
+                         const std::string& field) {
   for (Algorithm a : {Algorithm::kBasic, Algorithm::kLineSearch, Algorithm::kTrustRegion}) {
     if (name == ToString(a)) return a;
   }
@@ -533,36 +560,60 @@ void ScpSettings::Validate() const {
   if (intervals < 4 || intervals > 5000) fail("intervals must be in [4, 5000]");
   if (max_iterations < 1 || max_iterations > 1000) fail("max_iterations must be in [1, 1000]");
   for (int j = 0; j < 7; ++j) {
-    if (!(trust_region[static_cast<std::size_t>(j)] > 0.0)) fail("trust_region entries must be positive");
+    if (!(trust_region[static_cast<std::size_t>(j)] > 0.0))
+      fail("trust_region entries must be positive");
     if (!(initial_trust_region[static_cast<std::size_t>(j)] > 0.0)) {
       fail("initial_trust_region entries must be positive");
     }
-    if (!(Tolerance()[static_cast<std::size_t>(j)] > 0.0)) fail("tolerance entries must be positive");
+    if (!(Tolerance()[static_cast<std::size_t>(j)] > 0.0))
+      fail("tolerance entries must be positive");
   }
   if (!(slack_weight > 0.0)) fail("slack_weight must be positive");
   if (!(control_regularization >= 0.0)) fail("control_regularization must be >= 0");
   if (!(proximal_weight >= 0.0)) fail("proximal_weight must be >= 0");
   if (!(proximal_decay > 0.0 && proximal_decay <= 1.0)) fail("proximal_decay must be in (0, 1]");
-  if (!(merit_dynamics_weight > 0.0) || !(merit_path_weight > 0.0)) fail("merit weights must be positive");
-  if (!(goldstein_parameter > 0.0 && goldstein_parameter < 0.5)) fail("goldstein_parameter must be in (0, 0.5)");
+  if (!(merit_dynamics_weight > 0.0) || !(merit_path_weight > 0.0))
+    fail("merit weights must be positive");
+  if (!(goldstein_parameter > 0.0 && goldstein_parameter < 0.5))
+    fail("goldstein_parameter must be in (0, 0.5)");
   if (!(contraction > 0.0 && contraction < 1.0)) fail("contraction must be in (0, 1)");
   if (max_line_search_steps < 1) fail("max_line_search_steps must be >= 1");
   if (!(virtual_control_weight > 0.0)) fail("virtual_control_weight must be positive");
-  if (!(acceptance_ratio > 0.0 && acceptance_ratio < 1.0)) fail("acceptance_ratio must be in (0, 1)");
+  if (!(acceptance_ratio > 0.0 && acceptance_ratio < 1.0))
+    fail("acceptance_ratio must be in (0, 1)");
   if (!(trust_region_growth > 1.0)) fail("trust_region_growth must be > 1");
-  if (!(trust_region_shrink > 0.0 && trust_region_shrink < 1.0)) fail("trust_region_shrink must be in (0, 1)");
+  if (!(trust_region_shrink > 0.0 && trust_region_shrink < 1.0))
+    fail("trust_region_shrink must be in (0, 1)");
   if (!(altitude_max_m > altitude_min_m)) fail("altitude_max_m must exceed altitude_min_m");
-  if (!(speed_max_m_s > speed_min_m_s && speed_min_m_s > 0.0)) fail("speed bounds must satisfy 0 < min < max");
-  if (!(flight_path_max_deg > flight_path_min_deg)) fail("flight-path bounds must satisfy min < max");
+  if (!(speed_max_m_s > speed_min_m_s && speed_min_m_s > 0.0))
+    fail("speed bounds must satisfy 0 < min < max");
+  if (!(flight_path_max_deg > flight_path_min_deg))
+    fail("flight-path bounds must satisfy min < max");
   solver.Validate();
 }
 
 ScpSettings ParseScpSettings(const ConfigNode& node) {
-  node.ExpectOnly({"objective", "algorithm", "nodes", "max_iterations", "trust_region",
-                   "initial_trust_region", "tolerance", "slack_weight", "merit_dynamics_weight",
-                   "merit_path_weight", "control_regularization", "proximal_weight", "proximal_decay", "goldstein_parameter", "contraction",
-                   "max_line_search_steps", "virtual_control_weight", "acceptance_ratio",
-                   "trust_region_growth", "trust_region_shrink", "initial_guess_bank_deg"});
+  node.ExpectOnly({"objective",
+                   "algorithm",
+                   "nodes",
+                   "max_iterations",
+                   "trust_region",
+                   "initial_trust_region",
+                   "tolerance",
+                   "slack_weight",
+                   "merit_dynamics_weight",
+                   "merit_path_weight",
+                   "control_regularization",
+                   "proximal_weight",
+                   "proximal_decay",
+                   "goldstein_parameter",
+                   "contraction",
+                   "max_line_search_steps",
+                   "virtual_control_weight",
+                   "acceptance_ratio",
+                   "trust_region_growth",
+                   "trust_region_shrink",
+                   "initial_guess_bank_deg"});
   ScpSettings s;
   if (node.Has("objective")) {
     s.objective = ParseObjective(node.GetString("objective"), node.source(), "optimizer.objective");
@@ -577,8 +628,8 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
     const ConfigNode child = node.Child(key);
     child.ExpectOnly({"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s", "flight_path_deg",
                       "heading_deg", "bank_deg"});
-    const char* names[7] = {"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s",
-                            "flight_path_deg", "heading_deg", "bank_deg"};
+    const char* names[7] = {"altitude_m",      "longitude_deg", "latitude_deg", "speed_m_s",
+                            "flight_path_deg", "heading_deg",   "bank_deg"};
     for (std::size_t j = 0; j < 7; ++j) out[j] = child.GetDoubleIn(names[j], 1e-9, 1e9, out[j]);
   };
   read7("trust_region", s.trust_region);
@@ -593,17 +644,23 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
       node.GetDoubleIn("control_regularization", 0.0, 1e6, s.control_regularization);
   s.proximal_weight = node.GetDoubleIn("proximal_weight", 0.0, 1e6, s.proximal_weight);
   s.proximal_decay = node.GetDoubleIn("proximal_decay", 1e-3, 1.0, s.proximal_decay);
-  s.merit_dynamics_weight = node.GetDoubleIn("merit_dynamics_weight", 1e-12, 1e12, s.merit_dynamics_weight);
+  s.merit_dynamics_weight =
+      node.GetDoubleIn("merit_dynamics_weight", 1e-12, 1e12, s.merit_dynamics_weight);
   s.merit_path_weight = node.GetDoubleIn("merit_path_weight", 1e-12, 1e12, s.merit_path_weight);
-  s.goldstein_parameter = node.GetDoubleIn("goldstein_parameter", 1e-6, 0.499999, s.goldstein_parameter);
+  s.goldstein_parameter =
+      node.GetDoubleIn("goldstein_parameter", 1e-6, 0.499999, s.goldstein_parameter);
   s.contraction = node.GetDoubleIn("contraction", 1e-3, 0.999, s.contraction);
-  s.max_line_search_steps = static_cast<int>(node.GetIntIn("max_line_search_steps", 1, 100, s.max_line_search_steps));
-  s.virtual_control_weight = node.GetDoubleIn("virtual_control_weight", 1e-12, 1e12, s.virtual_control_weight);
+  s.max_line_search_steps =
+      static_cast<int>(node.GetIntIn("max_line_search_steps", 1, 100, s.max_line_search_steps));
+  s.virtual_control_weight =
+      node.GetDoubleIn("virtual_control_weight", 1e-12, 1e12, s.virtual_control_weight);
   s.acceptance_ratio = node.GetDoubleIn("acceptance_ratio", 1e-6, 0.999999, s.acceptance_ratio);
-  s.trust_region_growth = node.GetDoubleIn("trust_region_growth", 1.000001, 100.0, s.trust_region_growth);
-  s.trust_region_shrink = node.GetDoubleIn("trust_region_shrink", 1e-6, 0.999999, s.trust_region_shrink);
+  s.trust_region_growth =
+      node.GetDoubleIn("trust_region_growth", 1.000001, 100.0, s.trust_region_growth);
+  s.trust_region_shrink =
+      node.GetDoubleIn("trust_region_shrink", 1e-6, 0.999999, s.trust_region_shrink);
   if (node.Has("initial_guess_bank_deg") && !(node.Child("initial_guess_bank_deg").IsScalar() &&
-                                               node.GetString("initial_guess_bank_deg") == "auto")) {
+                                              node.GetString("initial_guess_bank_deg") == "auto")) {
     const ConfigNode banks = node.Child("initial_guess_bank_deg");
     const std::vector<double> v = banks.AsDoubleList();
     if (v.size() != 2 || std::abs(v[0]) > 90.0 || std::abs(v[1]) > 90.0) {
@@ -673,15 +730,14 @@ NodeTrajectory InitialGuess(const models::EntryModel& model, const ScpProblem& p
     return PropagateGuess(model, problem, settings.intervals, banks[0], banks[1], nullptr);
   }
   const models::Scaling& s = model.scaling();
-  const Vector7 radius = ToScaledPerState(
-      settings.algorithm == Algorithm::kTrustRegion ? settings.initial_trust_region
-                                                    : settings.trust_region,
-      s);
-  const double target[5] = {s.RadiusFromAltitude(problem.target.altitude_m),
-                            problem.target.longitude_deg * kDegToRad,
-                            problem.target.latitude_deg * kDegToRad,
-                            problem.target.flight_path_deg * kDegToRad,
-                            problem.target.heading_deg * kDegToRad};
+  const Vector7 radius =
+      ToScaledPerState(settings.algorithm == Algorithm::kTrustRegion ? settings.initial_trust_region
+                                                                     : settings.trust_region,
+                       s);
+  const double target[5] = {
+      s.RadiusFromAltitude(problem.target.altitude_m), problem.target.longitude_deg * kDegToRad,
+      problem.target.latitude_deg * kDegToRad, problem.target.flight_path_deg * kDegToRad,
+      problem.target.heading_deg * kDegToRad};
   const int states[5] = {models::kR, models::kTheta, models::kPhi, models::kGamma, models::kPsi};
   const double limit = std::min(60.0, problem.limits.bank_max_deg);
   NodeTrajectory best;
@@ -718,10 +774,11 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
   Transcription tr(model, problem, settings);
   NodeTrajectory guess = initial_guess ? *initial_guess : InitialGuess(model, problem, settings);
   if (static_cast<int>(guess.size()) != tr.nodes()) {
-    throw ApiError(fmt::format("Optimize: initial guess has {} nodes, the grid has {}", guess.size(),
-                               tr.nodes()));
+    throw ApiError(fmt::format("Optimize: initial guess has {} nodes, the grid has {}",
+                               guess.size(), tr.nodes()));
   }
-  if (!settings.export_directory.empty()) std::filesystem::create_directories(settings.export_directory);
+  if (!settings.export_directory.empty())
+    std::filesystem::create_directories(settings.export_directory);
 
   Iterate ref;
   ref.x = guess.x;
@@ -729,8 +786,10 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
   ref.x.front() = problem.initial_state;
   tr.Complete(ref);
   const Vector7 tolerance = ToScaledPerState(settings.Tolerance(), s);
-  const Vector7 box = ToScaledPerState(
-      settings.algorithm == Algorithm::kTrustRegion ? settings.initial_trust_region : settings.trust_region, s);
+  const Vector7 box =
+      ToScaledPerState(settings.algorithm == Algorithm::kTrustRegion ? settings.initial_trust_region
+                                                                     : settings.trust_region,
+                       s);
   double radius_scale = 1.0;
   // Adaptive proximal weight (basic algorithm): halved after an iteration
   // whose largest normalized change shrank by at least the decay factor,
@@ -755,11 +814,11 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
     for (;;) {
       const socp::Problem prob = tr.Build(ref, box * (radius_scale * widening));
       if (!settings.export_directory.empty()) {
-        socp::WriteCbfFile(socp::FromProblem(prob),
-                           widening == 1.0
-                               ? fmt::format("{}/iteration_{:03d}.cbf", settings.export_directory, k)
-                               : fmt::format("{}/iteration_{:03d}_widened_{:g}.cbf",
-                                             settings.export_directory, k, widening));
+        socp::WriteCbfFile(
+            socp::FromProblem(prob),
+            widening == 1.0 ? fmt::format("{}/iteration_{:03d}.cbf", settings.export_directory, k)
+                            : fmt::format("{}/iteration_{:03d}_widened_{:g}.cbf",
+                                          settings.export_directory, k, widening));
       }
       if (!solver) {
         solver = std::make_unique<socp::Solver>(prob, settings.solver);
@@ -788,7 +847,8 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
     }
     Iterate z = tr.Extract(sol.x);
     Vector7 change = Vector7::Zero();
-    for (std::size_t i = 0; i < z.x.size(); ++i) change = change.cwiseMax((z.x[i] - ref.x[i]).cwiseAbs());
+    for (std::size_t i = 0; i < z.x.size(); ++i)
+      change = change.cwiseMax((z.x[i] - ref.x[i]).cwiseAbs());
     rec.max_change = ToSiPerState(change, s);
     const bool small = k > 1 && tr.terminal_exact() && (change.array() <= tolerance.array()).all();
     const double normalized_change = (change.array() / tolerance.array()).maxCoeff();
@@ -808,7 +868,9 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
       double alpha = 1.0;
       for (int step = 0; step < settings.max_line_search_steps; ++step) {
         const double trial = tr.Merit(ref.Axpy(alpha, z));
-        if (directional >= 0.0 || trial <= merit_ref + settings.goldstein_parameter * alpha * directional) break;
+        if (directional >= 0.0 ||
+            trial <= merit_ref + settings.goldstein_parameter * alpha * directional)
+          break;
         alpha *= settings.contraction;
       }
       rec.step_length = alpha;
@@ -831,8 +893,12 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
     rec.merit = tr.Merit(accepted);
     switch (settings.objective) {
       case Objective::kMinFinalSpeed:
-      case Objective::kMaxFinalSpeed: rec.objective = s.SpeedToSi(accepted.x.back()[models::kV]); break;
-      case Objective::kMinHeatLoad: rec.objective = tr.HeatLoadSeedUnits(accepted) * 1e3 * s.time_s(); break;
+      case Objective::kMaxFinalSpeed:
+        rec.objective = s.SpeedToSi(accepted.x.back()[models::kV]);
+        break;
+      case Objective::kMinHeatLoad:
+        rec.objective = tr.HeatLoadSeedUnits(accepted) * 1e3 * s.time_s();
+        break;
     }
     result.history.push_back(rec);
     result.iterations = k;

@@ -44,8 +44,10 @@ enum class Algorithm { kBasic, kLineSearch, kTrustRegion };
 // InputError (field `field`) on an unknown name.
 const char* ToString(Objective objective);
 const char* ToString(Algorithm algorithm);
-Objective ParseObjective(const std::string& name, const std::string& source, const std::string& field);
-Algorithm ParseAlgorithm(const std::string& name, const std::string& source, const std::string& field);
+Objective ParseObjective(const std::string& name, const std::string& source,
+                         const std::string& field);
+Algorithm ParseAlgorithm(const std::string& name, const std::string& source,
+                         const std::string& field);
 
 // Per-state vectors in user units: m, deg, deg, m/s, deg, deg, deg.
 using StateVectorSi = std::array<double, 7>;
@@ -53,7 +55,7 @@ using StateVectorSi = std::array<double, 7>;
 struct ScpSettings {
   Objective objective = Objective::kMinFinalSpeed;
   Algorithm algorithm = Algorithm::kBasic;
-  int intervals = 200;      // N
+  int intervals = 200;  // N
   int max_iterations = 30;
   // Algorithm 5.1's fixed trust region.
   StateVectorSi trust_region = {10e3, 20.0, 20.0, 500.0, 20.0, 20.0, 20.0};
@@ -74,11 +76,11 @@ struct ScpSettings {
   double control_regularization = 0.0;
   // Weight w_p of the proximal term sum_i ||(x_i - x_i^k) ./ delta||^2 added
   // to the basic algorithm's subproblems (delta its trust region), 0 to
-  // disable (the other two algorithms have their own step control). It vanishes at a fixed point, so a converged solution is
-  // unchanged, but it removes the flat directions of the linearized problem
-  // (the bank sign near sigma = 0, where d cos(sigma) / d sigma = 0) along
-  // which consecutive subproblems otherwise jump to opposite corners of the
-  // trust region and cycle. See README ("SCP details").
+  // disable (the other two algorithms have their own step control). It vanishes at a fixed point,
+  // so a converged solution is unchanged, but it removes the flat directions of the linearized
+  // problem (the bank sign near sigma = 0, where d cos(sigma) / d sigma = 0) along which
+  // consecutive subproblems otherwise jump to opposite corners of the trust region and cycle. See
+  // README ("SCP details").
   double proximal_weight = 1e-3;
   // Once the exact terminal conditions are imposed, the proximal weight is
   // halved after every iteration whose largest change (in units of the
@@ -133,16 +135,16 @@ struct NodeTrajectory {
 
 struct IterationRecord {
   int iteration = 0;
-  double objective = 0.0;        // in the objective's user unit (m/s or J/m^2)
-  double merit = 0.0;            // l1 merit of the accepted iterate (dimensionless objective)
-  double step_length = 1.0;      // line search alpha (1 otherwise)
+  double objective = 0.0;           // in the objective's user unit (m/s or J/m^2)
+  double merit = 0.0;               // l1 merit of the accepted iterate (dimensionless objective)
+  double step_length = 1.0;         // line search alpha (1 otherwise)
   double trust_radius_scale = 1.0;  // trust-region scaling of the initial radius
-  StateVectorSi max_change{};    // largest change of each state vs. the previous iterate
+  StateVectorSi max_change{};       // largest change of each state vs. the previous iterate
   bool accepted = true;
   std::string solver_status;
   int solver_iterations = 0;
   double solver_time_s = 0.0;
-  double defect_norm = 0.0;      // max |h_i| of the nonlinear dynamics defects
+  double defect_norm = 0.0;  // max |h_i| of the nonlinear dynamics defects
 };
 
 enum class ScpStatus { kConverged, kMaxIterations, kSolverFailure };

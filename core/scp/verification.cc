@@ -33,11 +33,13 @@ plant::FlightSummary SummaryOfNodes(const models::EntryModel& model, const NodeT
   const plant::Trajectory t = ToTrajectory(model, nodes);
   f.final_state = t.StateAt(t.size() - 1);
   for (std::size_t i = 0; i < t.size(); ++i) {
-    if (t.heat_rate_W_m2[i] > f.heat_rate_W_m2.value) f.heat_rate_W_m2 = {t.heat_rate_W_m2[i], t.time_s[i]};
+    if (t.heat_rate_W_m2[i] > f.heat_rate_W_m2.value)
+      f.heat_rate_W_m2 = {t.heat_rate_W_m2[i], t.time_s[i]};
     if (t.dynamic_pressure_Pa[i] > f.dynamic_pressure_Pa.value) {
       f.dynamic_pressure_Pa = {t.dynamic_pressure_Pa[i], t.time_s[i]};
     }
-    if (t.normal_load_g[i] > f.normal_load_g.value) f.normal_load_g = {t.normal_load_g[i], t.time_s[i]};
+    if (t.normal_load_g[i] > f.normal_load_g.value)
+      f.normal_load_g = {t.normal_load_g[i], t.time_s[i]};
   }
   f.heat_load_J_m2 = heat_load_J_m2;
   return f;

@@ -35,7 +35,8 @@ void BM_GuidedFlight(benchmark::State& state) {
     ref_total += c.reference_solve_s;
     trk_total += c.tracking_solve_s;
   }
-  if (!o.cycles.empty()) first = o.cycles.front().reference_solve_s + o.cycles.front().tracking_solve_s;
+  if (!o.cycles.empty())
+    first = o.cycles.front().reference_solve_s + o.cycles.front().tracking_solve_s;
   const double n = std::max<double>(1.0, static_cast<double>(o.cycles.size()));
   state.counters["cycles"] = n;
   state.counters["first_cycle_s"] = first;

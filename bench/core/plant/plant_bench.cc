@@ -16,7 +16,8 @@ void BM_OpenLoopFlight(benchmark::State& state) {
   options.method = state.range(0) == 0 ? IntegrationMethod::kBdf : IntegrationMethod::kAdams;
   long steps = 0;
   for (auto _ : state) {
-    const FlightSummary s = Fly(model, {}, options, m.entry, BankCommand::Constant(30.0), m.flight_time_s);
+    const FlightSummary s =
+        Fly(model, {}, options, m.entry, BankCommand::Constant(30.0), m.flight_time_s);
     steps = s.steps;
     benchmark::DoNotOptimize(s);
   }

@@ -27,15 +27,19 @@ void BM_Optimize(benchmark::State& state, Objective objective, Algorithm algorit
   state.counters["converged"] = r.converged() ? 1 : 0;
 }
 BENCHMARK_CAPTURE(BM_Optimize, min_final_speed_basic, Objective::kMinFinalSpeed, Algorithm::kBasic)
-    ->Unit(benchmark::kSecond)->Iterations(1);
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 BENCHMARK_CAPTURE(BM_Optimize, min_heat_load_basic, Objective::kMinHeatLoad, Algorithm::kBasic)
-    ->Unit(benchmark::kSecond)->Iterations(1);
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 BENCHMARK_CAPTURE(BM_Optimize, max_final_speed_line_search, Objective::kMaxFinalSpeed,
                   Algorithm::kLineSearch)
-    ->Unit(benchmark::kSecond)->Iterations(1);
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 BENCHMARK_CAPTURE(BM_Optimize, max_final_speed_trust_region, Objective::kMaxFinalSpeed,
                   Algorithm::kTrustRegion)
-    ->Unit(benchmark::kSecond)->Iterations(1);
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace corridor::scp

@@ -22,7 +22,8 @@ class ClosedLoop : public ::testing::Test {
     model_ = std::make_shared<const models::EntryModel>(mission_->model);
     settings_ = new ClosedLoopSettings();
     settings_->reference = scp::ParseScpSettings(*mission_->optimizer);
-    reference_ = new scp::NodeTrajectory(OptimizeReference(*mission_, *model_, settings_->reference));
+    reference_ =
+        new scp::NodeTrajectory(OptimizeReference(*mission_, *model_, settings_->reference));
   }
   static void TearDownTestSuite() {
     delete reference_;
@@ -36,7 +37,8 @@ class ClosedLoop : public ::testing::Test {
     TrialSetup s;
     s.initial_state = mission_->entry;
     if (dispersion.empty()) return s;
-    const dispersions::TrialInputs in = dispersions::NamedDispersionSet(dispersion)->Sample(7, 0, 1);
+    const dispersions::TrialInputs in =
+        dispersions::NamedDispersionSet(dispersion)->Sample(7, 0, 1);
     const dispersions::StateDelta d = in.InitialStateDelta();
     s.initial_state.altitude_m += d.altitude_m;
     s.initial_state.longitude_deg += d.longitude_deg;
@@ -51,7 +53,7 @@ class ClosedLoop : public ::testing::Test {
       const dispersions::NavigationErrorModel nav = in.navigation;
       s.navigation_error = [nav](int cycle) {
         const dispersions::StateDelta e = nav.At(7, 0, static_cast<std::uint64_t>(cycle));
-        return StateError{e.altitude_m, e.longitude_deg, e.latitude_deg,
+        return StateError{e.altitude_m, e.longitude_deg,   e.latitude_deg,
                           e.speed_m_s,  e.flight_path_deg, e.heading_deg};
       };
     }

@@ -51,7 +51,8 @@ TEST(TrajectoryIo, RoundTripWithUnits) {
   EXPECT_EQ(r.bank_rate_deg_s, t.bank_rate_deg_s);
   EXPECT_EQ(r.normal_load_g, t.normal_load_g);
   EXPECT_EQ(f.OpenDataset("/trajectory/speed_m_s").GetAttribute<std::string>("units"), "m/s");
-  EXPECT_EQ(f.OpenDataset("/trajectory/heat_rate_W_m2").GetAttribute<std::string>("units"), "W/m^2");
+  EXPECT_EQ(f.OpenDataset("/trajectory/heat_rate_W_m2").GetAttribute<std::string>("units"),
+            "W/m^2");
   std::filesystem::remove(path);
 }
 

@@ -10,7 +10,8 @@
 namespace corridor::mission {
 namespace {
 
-const std::string kMissionPath = std::string(CORRIDOR_SOURCE_DIR) + "/configs/missions/rlv-entry.yaml";
+const std::string kMissionPath =
+    std::string(CORRIDOR_SOURCE_DIR) + "/configs/missions/rlv-entry.yaml";
 
 std::string ReadShipped() {
   std::ifstream in(kMissionPath);
@@ -58,7 +59,8 @@ TEST(Mission, ShippedBenchmarkMatchesTable51) {
 }
 
 TEST(Mission, UnknownKeyIsRejectedWithLineAndField) {
-  const std::string text = Replace(ReadShipped(), "  mass_kg: 104305.0", "  mass_kg: 104305.0\n  mas_kg: 1.0");
+  const std::string text =
+      Replace(ReadShipped(), "  mass_kg: 104305.0", "  mass_kg: 104305.0\n  mas_kg: 1.0");
   const std::string error = ErrorOf(text);
   EXPECT_NE(error.find("bad.yaml:"), std::string::npos) << error;
   EXPECT_NE(error.find("vehicle.mas_kg"), std::string::npos) << error;
@@ -76,19 +78,22 @@ TEST(Mission, MissingFieldIsRejected) {
 }
 
 TEST(Mission, OutOfRangeValueIsRejected) {
-  const std::string error = ErrorOf(Replace(ReadShipped(), "  normal_load_g: 2.5", "  normal_load_g: -2.5"));
+  const std::string error =
+      ErrorOf(Replace(ReadShipped(), "  normal_load_g: 2.5", "  normal_load_g: -2.5"));
   EXPECT_NE(error.find("limits.normal_load_g"), std::string::npos) << error;
   EXPECT_NE(error.find("expected a number in"), std::string::npos) << error;
 }
 
 TEST(Mission, WrongTypeIsRejected) {
-  const std::string error = ErrorOf(Replace(ReadShipped(), "  speed_m_s: 7450.0", "  speed_m_s: fast"));
+  const std::string error =
+      ErrorOf(Replace(ReadShipped(), "  speed_m_s: 7450.0", "  speed_m_s: fast"));
   EXPECT_NE(error.find("entry.speed_m_s"), std::string::npos) << error;
   EXPECT_NE(error.find("expected a number"), std::string::npos) << error;
 }
 
 TEST(Mission, BadEnumAndBadYaml) {
-  EXPECT_NE(ErrorOf(Replace(ReadShipped(), "model: us76", "model: jacchia")).find("expected one of us76, exponential"),
+  EXPECT_NE(ErrorOf(Replace(ReadShipped(), "model: us76", "model: jacchia"))
+                .find("expected one of us76, exponential"),
             std::string::npos);
   EXPECT_NE(ErrorOf("name: [unclosed\n").find("not valid YAML"), std::string::npos);
   try {
@@ -100,7 +105,8 @@ TEST(Mission, BadEnumAndBadYaml) {
 }
 
 TEST(Mission, TargetAboveEntryIsRejected) {
-  const std::string error = ErrorOf(Replace(ReadShipped(), "  altitude_m: 25000.0", "  altitude_m: 150000.0"));
+  const std::string error =
+      ErrorOf(Replace(ReadShipped(), "  altitude_m: 25000.0", "  altitude_m: 150000.0"));
   EXPECT_NE(error.find("target.altitude_m"), std::string::npos) << error;
 }
 

@@ -64,8 +64,8 @@ TEST(EntryModel, JacobianMatchesFiniteDifferences) {
       const double scale = std::max(1.0, fd.cwiseAbs().maxCoeff());
       for (int i = 0; i < 7; ++i) {
         for (int j = 0; j < 7; ++j) {
-          const double err = std::abs(analytic(i, j) - fd(i, j)) /
-                             std::max(std::abs(fd(i, j)), 1e-3 * scale);
+          const double err =
+              std::abs(analytic(i, j) - fd(i, j)) / std::max(std::abs(fd(i, j)), 1e-3 * scale);
           worst = std::max(worst, err);
           EXPECT_LT(err, 1e-6) << "entry (" << i << "," << j << ") trial " << trial;
         }
@@ -115,7 +115,8 @@ TEST(EntryModel, PathValuesFromDefinitions) {
   EXPECT_NEAR(p.dynamic_pressure_Pa / (0.5 * rho * 5000.0 * 5000.0), 1.0, 1e-10);
   const AeroCoefficients c = AeroModel().Evaluate(5000.0);
   EXPECT_NEAR(p.normal_load_g,
-              p.dynamic_pressure_Pa * 391.22 * std::hypot(c.lift, c.drag) / (104305.0 * 9.81), 1e-10);
+              p.dynamic_pressure_Pa * 391.22 * std::hypot(c.lift, c.drag) / (104305.0 * 9.81),
+              1e-10);
 }
 
 // Independent reference: Newton's law in the planet-fixed Cartesian frame,
@@ -148,15 +149,17 @@ TEST(EntryModel, PlantDerivativesMatchCartesianNewtonLaw) {
     const Vector7 x7 = RandomState(s, rng);
     const double r = x7[kR], th = x7[kTheta], ph = x7[kPhi], v = x7[kV], ga = x7[kGamma],
                  ps = x7[kPsi], sigma = x7[kSigma];
-    const Eigen::Vector3d up(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th), std::sin(ph));
+    const Eigen::Vector3d up(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th),
+                             std::sin(ph));
     const Eigen::Vector3d east(-std::sin(th), std::cos(th), 0.0);
     const Eigen::Vector3d north = up.cross(east);
     const Eigen::Vector3d pos = r * up;
-    const Eigen::Vector3d vel =
-        v * (std::cos(ga) * std::sin(ps) * east + std::cos(ga) * std::cos(ps) * north + std::sin(ga) * up);
+    const Eigen::Vector3d vel = v * (std::cos(ga) * std::sin(ps) * east +
+                                     std::cos(ga) * std::cos(ps) * north + std::sin(ga) * up);
     const Eigen::Vector3d vhat = vel.normalized();
     const Eigen::Vector3d lift_up = (up - up.dot(vhat) * vhat).normalized();
-    const Eigen::Vector3d lift_dir = std::cos(sigma) * lift_up + std::sin(sigma) * vhat.cross(lift_up);
+    const Eigen::Vector3d lift_dir =
+        std::cos(sigma) * lift_up + std::sin(sigma) * vhat.cross(lift_up);
     const AeroAccelerations aero = model.Aero(r, v, env);
     const Eigen::Vector3d w(0.0, 0.0, omega);
     const Eigen::Vector3d acc = -pos / (r * r * r) + aero.lift_g * lift_dir - aero.drag_g * vhat -

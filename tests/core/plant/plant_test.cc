@@ -140,8 +140,9 @@ TEST(Plant, ConvergesAsTolerancesTighten) {
     const FlightSummary sum =
         Fly(model, {}, options, EntryState(), BankCommand::Constant(30.0), 1600.0);
     ASSERT_TRUE(sum.ok());
-    const double err = std::abs(sum.final_state.altitude_m - model.scaling().AltitudeFromRadius(ref.y[0])) +
-                       std::abs(sum.final_state.speed_m_s - model.scaling().SpeedToSi(ref.y[3]));
+    const double err =
+        std::abs(sum.final_state.altitude_m - model.scaling().AltitudeFromRadius(ref.y[0])) +
+        std::abs(sum.final_state.speed_m_s - model.scaling().SpeedToSi(ref.y[3]));
     EXPECT_LT(err, previous) << "tolerance " << tol;
     previous = err;
   }
@@ -204,7 +205,8 @@ TEST(Plant, ActuatorSlewsAtRateLimitThenTracks) {
   Fly(model, {}, options, start, BankCommand({0.0, 10.0, 20.0}, {10.0, 60.0, 20.0}), 30.0, &ramp);
   for (std::size_t i = 0; i < ramp.size(); ++i) {
     const double t = ramp.time_s[i];
-    const double expected = t <= 10.0 ? 10.0 + 5.0 * t : (t <= 20.0 ? 60.0 - 4.0 * (t - 10.0) : 20.0);
+    const double expected =
+        t <= 10.0 ? 10.0 + 5.0 * t : (t <= 20.0 ? 60.0 - 4.0 * (t - 10.0) : 20.0);
     EXPECT_NEAR(ramp.bank_deg[i], expected, 1e-6) << t;
   }
 }
@@ -246,10 +248,13 @@ TEST(Plant, DensityProfileAndConstantBiasAreEquivalent) {
   profile.density_profile_altitude_m = {0.0, 150e3};
   profile.density_profile_multiplier = {1.05, 1.05};
   PlantOptions options;
-  const FlightSummary a = Fly(model, bias, options, EntryState(), BankCommand::Constant(30.0), 1600.0);
-  const FlightSummary b = Fly(model, profile, options, EntryState(), BankCommand::Constant(30.0), 1600.0);
+  const FlightSummary a =
+      Fly(model, bias, options, EntryState(), BankCommand::Constant(30.0), 1600.0);
+  const FlightSummary b =
+      Fly(model, profile, options, EntryState(), BankCommand::Constant(30.0), 1600.0);
   EXPECT_NEAR(a.final_state.altitude_m, b.final_state.altitude_m, 1e-3);
-  const FlightSummary nominal = Fly(model, {}, options, EntryState(), BankCommand::Constant(30.0), 1600.0);
+  const FlightSummary nominal =
+      Fly(model, {}, options, EntryState(), BankCommand::Constant(30.0), 1600.0);
   EXPECT_GT(std::abs(a.final_state.altitude_m - nominal.final_state.altitude_m), 100.0);
 }
 

@@ -33,8 +33,8 @@ ScpResult RunScp(const Fixture& f, Objective objective, Algorithm algorithm, int
 
 // Terminal conditions exact and path constraints held at every node.
 void ExpectFeasible(const Fixture& f, const ScpResult& r) {
-  const plant::FlightState last =
-      plant::FlightState::FromScaled(r.trajectory.x.back(), r.trajectory.time_s.back(), f.model.scaling());
+  const plant::FlightState last = plant::FlightState::FromScaled(
+      r.trajectory.x.back(), r.trajectory.time_s.back(), f.model.scaling());
   EXPECT_NEAR(last.altitude_m, 25000.0, 10.0);
   EXPECT_NEAR(last.longitude_deg, 12.0, 0.01);
   EXPECT_NEAR(last.latitude_deg, 70.0, 0.01);
@@ -46,7 +46,8 @@ void ExpectFeasible(const Fixture& f, const ScpResult& r) {
     EXPECT_LE(p.heat_rate_W_m2, lim.heat_rate_W_m2 * (1 + 1e-3)) << "node " << i;
     EXPECT_LE(p.dynamic_pressure_Pa, lim.dynamic_pressure_Pa * (1 + 1e-3)) << "node " << i;
     EXPECT_LE(p.normal_load_g, lim.normal_load_g * (1 + 1e-3)) << "node " << i;
-    EXPECT_LE(std::abs(r.trajectory.x[i][models::kSigma]) * models::kRadToDeg, lim.bank_max_deg + 1e-6);
+    EXPECT_LE(std::abs(r.trajectory.x[i][models::kSigma]) * models::kRadToDeg,
+              lim.bank_max_deg + 1e-6);
     EXPECT_LE(std::abs(r.trajectory.u[i]) * models::kRadToDeg / f.model.scaling().time_s(),
               lim.bank_rate_max_deg_s + 1e-6);
   }
@@ -178,7 +179,8 @@ TEST(ScpSettings, ValidationAndParsing) {
     EXPECT_NE(std::string(e.what()).find("optimizer.bogus"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("m.yaml:4"), std::string::npos) << e.what();
   }
-  const ConfigNode ok = ConfigNode::LoadString("optimizer:\n  nodes: 100\n  algorithm: trust-region\n", "m.yaml");
+  const ConfigNode ok =
+      ConfigNode::LoadString("optimizer:\n  nodes: 100\n  algorithm: trust-region\n", "m.yaml");
   const ScpSettings parsed = ParseScpSettings(ok.Child("optimizer"));
   EXPECT_EQ(parsed.intervals, 100);
   EXPECT_EQ(parsed.algorithm, Algorithm::kTrustRegion);
