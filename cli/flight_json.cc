@@ -4,6 +4,17 @@
 
 namespace corridor::cli {
 
+nlohmann::json StateJson(const plant::FlightState& f) {
+  return {{"time_s", f.time_s},
+          {"altitude_m", f.altitude_m},
+          {"longitude_deg", f.longitude_deg},
+          {"latitude_deg", f.latitude_deg},
+          {"speed_m_s", f.speed_m_s},
+          {"flight_path_deg", f.flight_path_deg},
+          {"heading_deg", f.heading_deg},
+          {"bank_deg", f.bank_deg}};
+}
+
 nlohmann::json FlightJson(const mission::Mission& mission, const mission::FlightReport& r) {
   using nlohmann::json;
   const plant::FlightState& f = r.flight.final_state;
@@ -12,14 +23,7 @@ nlohmann::json FlightJson(const mission::Mission& mission, const mission::Flight
   json j;
   j["status"] = plant::ToString(r.flight.termination);
   if (!r.flight.message.empty()) j["message"] = r.flight.message;
-  j["final"] = {{"time_s", f.time_s},
-                {"altitude_m", f.altitude_m},
-                {"longitude_deg", f.longitude_deg},
-                {"latitude_deg", f.latitude_deg},
-                {"speed_m_s", f.speed_m_s},
-                {"flight_path_deg", f.flight_path_deg},
-                {"heading_deg", f.heading_deg},
-                {"bank_deg", f.bank_deg}};
+  j["final"] = StateJson(f);
   j["peaks"] = {{"heat_rate_W_m2", r.flight.heat_rate_W_m2.value},
                 {"dynamic_pressure_Pa", r.flight.dynamic_pressure_Pa.value},
                 {"normal_load_g", r.flight.normal_load_g.value}};

@@ -12,6 +12,7 @@
 #include "cli/flight_json.h"
 #include "cli/output.h"
 #include "core/common/error.h"
+#include "core/common/files.h"
 #include "core/h5/h5.h"
 #include "core/io/trajectory_io.h"
 #include "core/scp/scp.h"
@@ -30,17 +31,6 @@ struct OptimizeArgs {
   std::string export_dir;
   bool json = false;
 };
-
-nlohmann::json StateJson(const plant::FlightState& f) {
-  return {{"time_s", f.time_s},
-          {"altitude_m", f.altitude_m},
-          {"longitude_deg", f.longitude_deg},
-          {"latitude_deg", f.latitude_deg},
-          {"speed_m_s", f.speed_m_s},
-          {"flight_path_deg", f.flight_path_deg},
-          {"heading_deg", f.heading_deg},
-          {"bank_deg", f.bank_deg}};
-}
 
 int RunOptimize(const OptimizeArgs& args) {
   const auto start = std::chrono::steady_clock::now();

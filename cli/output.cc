@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "core/common/error.h"
+#include "core/common/files.h"
 
 namespace corridor::cli {
 
@@ -14,21 +15,9 @@ namespace fs = std::filesystem;
 
 OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   if (path_.empty()) return;
+  CheckWritableOutputPath(path_, "--out");
   const fs::path target(path_);
-  fs::path dir = target.parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    throw InputError("command line", 0, "--out",
-                     fmt::format("the directory '{}' does not exist", dir.string()));
-  }
-  if (fs::is_directory(target, ec)) {
-    throw InputError("command line", 0, "--out", fmt::format("'{}' is a directory", path_));
-  }
-  if (::access(dir.c_str(), W_OK) != 0) {
-    throw InputError("command line", 0, "--out",
-                     fmt::format("the directory '{}' is not writable", dir.string()));
-  }
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   temporary_ = (dir / fmt::format(".{}.tmp-{}", target.filename().string(), ::getpid())).string();
 }
 

@@ -37,9 +37,6 @@ class OutputFile {
 
 // Writes an HDF5 file holding `trajectory` as the contract's /trajectory group,
 // with the mission text and guidance mode as root attributes.
-// The current UTC time in ISO 8601 ("2026-12-12T05:40:00Z").
-std::string UtcNow();
-
 void WriteFlightFile(const std::string& path, const mission::Mission& mission,
                      const std::string& guidance, const plant::Trajectory& trajectory);
 

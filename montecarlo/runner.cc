@@ -18,15 +18,6 @@
 
 namespace corridor::montecarlo {
 
-std::string UtcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  ::gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 FlownTrial FlyTrial(const CampaignConfig& config, const guidance::Guidance& guidance,
                     std::int64_t trial_index, std::int64_t trials_planned) {
   FlownTrial f;

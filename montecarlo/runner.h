@@ -1,4 +1,6 @@
 #pragma once
+
+#include "core/common/files.h"  // UtcNow
 // The campaign runner: trials in parallel on oneTBB worker threads, one
 // writer (the calling thread) committing them to the journal in trial_index
 // order and checkpointing the HDF5 store.
@@ -77,6 +79,5 @@ int ThreadCount(const RunOptions& options);
 RunResult RunCampaign(const CampaignConfig& config, const RunOptions& options);
 
 // The current time as ISO 8601 UTC ("2026-12-12T05:40:00Z").
-std::string UtcNow();
 
 }  // namespace corridor::montecarlo

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "core/common/error.h"
+#include "core/common/files.h"
 
 namespace corridor::montecarlo {
 namespace {
@@ -21,21 +22,7 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 
 void CheckOutputPath(const std::string& out) {
   if (out.empty()) throw InputError("command line", 0, "--out", "an output store path");
-  const fs::path target(out);
-  fs::path dir = target.parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    throw InputError("command line", 0, "--out",
-                     fmt::format("the directory '{}' does not exist", dir.string()));
-  }
-  if (fs::is_directory(target, ec)) {
-    throw InputError("command line", 0, "--out", fmt::format("'{}' is a directory", out));
-  }
-  if (::access(dir.c_str(), W_OK) != 0) {
-    throw InputError("command line", 0, "--out",
-                     fmt::format("the directory '{}' is not writable", dir.string()));
-  }
+  CheckWritableOutputPath(out, "--out");
 }
 
 }  // namespace
