@@ -30,7 +30,8 @@ Expansion ExpandCone(double w0) {
 }  // namespace
 
 KktSolver::KktSolver(const SparseMatrix& A, const SparseMatrix& G, const ConeSet& cones,
-                     int dense_cone_max_dimension, double static_regularization)
+                     int dense_cone_max_dimension, double static_regularization,
+                     double cone_regularization)
     : A_(A),
       G_(G),
       cones_(cones),
@@ -38,7 +39,8 @@ KktSolver::KktSolver(const SparseMatrix& A, const SparseMatrix& G, const ConeSet
       p_(static_cast<int>(A.rows())),
       m_(static_cast<int>(G.rows())),
       dense_max_(dense_cone_max_dimension),
-      static_reg_(static_regularization) {
+      static_reg_(static_regularization),
+      cone_reg_(cone_regularization) {
   if (!A.isCompressed() || !G.isCompressed())
     throw ApiError("KktSolver: A and G must be compressed");
   if (G.cols() != A.cols() || m_ != cones.dimension()) {
@@ -187,7 +189,7 @@ bool KktSolver::Factor(const NtScaling& scaling, double epsilon, double delta) {
   std::size_t next = 0;
   auto put = [&](double value) { values[cone_pos_[next++]] = value; };
   const int l = cones_.nonnegative();
-  for (int i = 0; i < l; ++i) put(-scaling.w(i) * scaling.w(i) - static_reg_);
+  for (int i = 0; i < l; ++i) put(-scaling.w(i) * scaling.w(i) - cone_reg_);
   for (int k = 0; k < cones_.num_soc(); ++k) {
     const int o = cones_.soc_offset(k);
     const int q = cones_.soc_dim(k);
@@ -198,12 +200,12 @@ bool KktSolver::Factor(const NtScaling& scaling, double epsilon, double delta) {
       for (int c = 0; c < q; ++c) {
         for (int r = 0; r < c; ++r) put(-eta2 * 2.0 * w[r] * w[c]);
         const double j = (c == 0) ? 1.0 : -1.0;
-        put(-eta2 * (2.0 * w[c] * w[c] - j) - static_reg_);
+        put(-eta2 * (2.0 * w[c] * w[c] - j) - cone_reg_);
       }
     } else {
       const Expansion e = ExpandCone(w[0]);
-      put(-eta2 * e.d1 - static_reg_);
-      for (int r = 1; r < q; ++r) put(-eta2 - static_reg_);
+      put(-eta2 * e.d1 - cone_reg_);
+      for (int r = 1; r < q; ++r) put(-eta2 - cone_reg_);
     }
   }
   // Extra columns, in the order they were created.

@@ -37,7 +37,7 @@ class KktSolver {
   // cones.dimension()), both compressed. Keeps references to A, G and cones,
   // which must outlive this object and keep their patterns.
   KktSolver(const SparseMatrix& A, const SparseMatrix& G, const ConeSet& cones,
-            int dense_cone_max_dimension, double static_regularization);
+            int dense_cone_max_dimension, double static_regularization, double cone_regularization);
 
   // Copies the current values of A and G into the factorization matrix.
   void UpdateMatrices();
@@ -69,6 +69,7 @@ class KktSolver {
   int n_, p_, m_;
   int dense_max_;
   double static_reg_;
+  double cone_reg_;
   QuasiDefiniteLdl ldl_;
   std::vector<signed char> sign_;
   // Positions in ldl_.values() of: A entries (A's storage order), G entries,

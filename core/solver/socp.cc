@@ -129,6 +129,10 @@ void Settings::Validate() const {
     throw ApiError(fmt::format("Settings::static_regularization = {} must be a finite number >= 0",
                                static_regularization));
   }
+  if (!(cone_regularization >= 0.0) || !std::isfinite(cone_regularization)) {
+    throw ApiError(fmt::format("Settings::cone_regularization = {} must be a finite number >= 0",
+                               cone_regularization));
+  }
   if (refinement_steps < 0) {
     throw ApiError(fmt::format("Settings::refinement_steps = {} must be >= 0", refinement_steps));
   }
@@ -603,8 +607,9 @@ Solver::Solver(const Problem& problem, const Settings& settings) {
   a_in.makeCompressed();
   g_in.makeCompressed();
   im.LoadData(problem.c, a_in, problem.b, g_in, problem.h);
-  im.kkt = std::make_unique<KktSolver>(im.A, im.G, im.cones, settings.dense_cone_max_dimension,
-                                       settings.static_regularization);
+  im.kkt =
+      std::make_unique<KktSolver>(im.A, im.G, im.cones, settings.dense_cone_max_dimension,
+                                  settings.static_regularization, settings.cone_regularization);
   im.setup_time_s = SecondsSince(start);
 }
 

@@ -84,8 +84,14 @@ struct Settings {
   // Fraction of the step to the cone boundary taken each iteration, in (0, 1).
   double step_fraction = 0.99;
   // Static regularization added to the diagonal of the KKT matrix (+ on the
-  // x block, - on the y and z blocks), >= 0.
-  double static_regularization = 1e-7;
+  // x block, - on the y block), >= 0.
+  double static_regularization = 1e-8;
+  // Static regularization of the cone (z) block: -W^2 - cone_regularization,
+  // >= 0. Kept far below static_regularization: near the optimum the W^2
+  // entries of active constraints (s_i / z_i) fall far below 1e-8, and a
+  // larger shift turns them into soft constraints whose error the iterative
+  // refinement cannot remove, so the gap stalls (tracking QCQPs).
+  double cone_regularization = 1e-10;
   // Dynamic regularization: a pivot whose signed value is below
   // dynamic_regularization_epsilon is replaced by dynamic_regularization_delta
   // with the expected sign. Both > 0.

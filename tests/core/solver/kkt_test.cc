@@ -45,7 +45,7 @@ TEST_P(KktTest, SolvesAgainstTheDenseMatrix) {
   NtScaling w;
   cones.Allocate(w);
   ASSERT_TRUE(cones.ComputeScaling(s, z, w));
-  KktSolver kkt(A, G, cones, dense_max, 1e-8);
+  KktSolver kkt(A, G, cones, dense_max, 1e-8, 1e-8);
   if (dense_max < 9) {
     EXPECT_EQ(kkt.expanded_size(), n + p + m + 2 * 3);
   } else {

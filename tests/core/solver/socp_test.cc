@@ -418,3 +418,37 @@ INSTANTIATE_TEST_SUITE_P(SharedSuite, SocpSuite,
 
 }  // namespace
 }  // namespace corridor::socp
+
+namespace corridor::socp {
+namespace {
+
+// Guidance tracking QCQPs (rotated-cone epigraphs of quadratic costs) that
+// used to stall at the iteration limit with a gap of ~5e-7: the cone block
+// of the KKT matrix carried the 1e-7 static regularization, which dominated
+// the W^2 entries of the active constraints near the optimum. References:
+// the same files solved with all tolerances at 1e-12 (iteration limit 200),
+// which ends within a gap of 3e-9 (t01280) and 3e-11 (t01360); a re-solve
+// at 1e-11 with the final settings agrees within 1.2e-9 and 1.6e-12.
+struct TrackingCase {
+  const char* file;
+  double objective;
+};
+
+class TrackingQcqp : public ::testing::TestWithParam<TrackingCase> {};
+
+TEST_P(TrackingQcqp, SolvesOptimalInFewIterations) {
+  const std::string source = __FILE__;
+  const std::string dir = source.substr(0, source.find_last_of('/'));
+  const StandardFormProgram program = ToStandardForm(ReadCbfFile(dir + "/data/" + GetParam().file));
+  const Result r = Solve(program.problem);
+  EXPECT_EQ(r.status, Status::kOptimal) << ToString(r.status);
+  EXPECT_LE(r.iterations, 40);
+  EXPECT_NEAR(program.objective_sign * r.objective, GetParam().objective, 1e-8);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tracking, TrackingQcqp,
+                         ::testing::Values(TrackingCase{"tracking_t01280.0.cbf", 0.0094165892},
+                                           TrackingCase{"tracking_t01360.0.cbf", 0.0076477444003}));
+
+}  // namespace
+}  // namespace corridor::socp
