@@ -195,11 +195,7 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   out.status = r.status;
   out.iterations = r.iterations;
   out.solve_time_s = r.setup_time_s + r.solve_time_s;
-  const bool stopped_early =
-      r.status == socp::Status::kMaxIterations || r.status == socp::Status::kNumericalError;
-  out.usable = r.status == socp::Status::kOptimal || r.status == socp::Status::kOptimalInaccurate ||
-               (stopped_early && r.x.size() == n && r.x.allFinite() && r.primal_residual <= 1e-6 &&
-                r.dual_residual <= 1e-6 && r.relative_gap <= 1e-3);
+  out.usable = scp::UsableSolution(r) && r.x.size() == n;
   if (!out.usable) return out;
   out.plan = ref;
   for (int i = 0; i < nodes; ++i) {

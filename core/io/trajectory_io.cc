@@ -20,12 +20,8 @@ plant::Trajectory ReadTrajectory(const h5::Location& location, const std::string
   const h5::Group group = location.OpenGroup(path);
   std::size_t length = 0;
   bool first = true;
-  // Columns() lists the contract's names in order; each is read into the
-  // member of the same position.
-  std::vector<double>* members[] = {
-      &out.time_s,          &out.altitude_m,      &out.longitude_deg,       &out.latitude_deg,
-      &out.speed_m_s,       &out.flight_path_deg, &out.heading_deg,         &out.bank_deg,
-      &out.bank_rate_deg_s, &out.heat_rate_W_m2,  &out.dynamic_pressure_Pa, &out.normal_load_g};
+  // Columns() and ColumnData() list the same columns in the same order.
+  const std::array<std::vector<double>*, 12> members = out.ColumnData();
   const std::vector<plant::Trajectory::Column> columns = out.Columns();
   for (std::size_t c = 0; c < columns.size(); ++c) {
     const std::string name = columns[c].name;

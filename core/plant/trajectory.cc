@@ -28,19 +28,11 @@ FlightState FlightState::FromScaled(const models::Vector7& x, double time_s,
 }
 
 void Trajectory::Reserve(std::size_t n) {
-  for (std::vector<double>* v : {&time_s, &altitude_m, &longitude_deg, &latitude_deg, &speed_m_s,
-                                 &flight_path_deg, &heading_deg, &bank_deg, &bank_rate_deg_s,
-                                 &heat_rate_W_m2, &dynamic_pressure_Pa, &normal_load_g}) {
-    v->reserve(n);
-  }
+  for (std::vector<double>* v : ColumnData()) v->reserve(n);
 }
 
 void Trajectory::Clear() {
-  for (std::vector<double>* v : {&time_s, &altitude_m, &longitude_deg, &latitude_deg, &speed_m_s,
-                                 &flight_path_deg, &heading_deg, &bank_deg, &bank_rate_deg_s,
-                                 &heat_rate_W_m2, &dynamic_pressure_Pa, &normal_load_g}) {
-    v->clear();
-  }
+  for (std::vector<double>* v : ColumnData()) v->clear();
 }
 
 void Trajectory::Append(const FlightState& s, double bank_rate, const models::PathValues& path) {
@@ -69,6 +61,12 @@ FlightState Trajectory::StateAt(std::size_t i) const {
   s.heading_deg = heading_deg.at(i);
   s.bank_deg = bank_deg.at(i);
   return s;
+}
+
+std::array<std::vector<double>*, 12> Trajectory::ColumnData() {
+  return {&time_s,          &altitude_m,      &longitude_deg,       &latitude_deg,
+          &speed_m_s,       &flight_path_deg, &heading_deg,         &bank_deg,
+          &bank_rate_deg_s, &heat_rate_W_m2,  &dynamic_pressure_Pa, &normal_load_g};
 }
 
 std::vector<Trajectory::Column> Trajectory::Columns() const {

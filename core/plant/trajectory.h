@@ -2,6 +2,7 @@
 // A sampled trajectory in SI units and degrees: the columns of the contract's
 // HDF5 trajectory group, one vector per column, all of equal length.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,8 @@ struct Trajectory {
   };
   // The twelve columns in contract order, with their units.
   std::vector<Column> Columns() const;
+  // The same twelve vectors, mutable, in the same order.
+  std::array<std::vector<double>*, 12> ColumnData();
 };
 
 }  // namespace corridor::plant

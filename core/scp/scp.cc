@@ -478,11 +478,9 @@ class Transcription {
   void set_proximal_weight(double w) { proximal_weight_ = w; }
 };
 
-// Whether a subproblem solution can serve as the next iterate. An SCP step
-// needs far less than the solver's 1e-8 accuracy: a solve that stopped early
-// (iteration limit or stalled progress) is still used when its residuals are
-// small, since the next linearization corrects it anyway.
-bool Usable(const socp::Result& r) {
+}  // namespace
+
+bool UsableSolution(const socp::Result& r) {
   if (r.status == socp::Status::kOptimal || r.status == socp::Status::kOptimalInaccurate)
     return true;
   const bool stopped_early =
@@ -490,8 +488,6 @@ bool Usable(const socp::Result& r) {
   return stopped_early && r.x.size() > 0 && r.x.allFinite() && r.primal_residual <= 1e-6 &&
          r.dual_residual <= 1e-6 && r.relative_gap <= 1e-3;
 }
-
-}  // namespace
 
 const char* ToString(Objective objective) {
   switch (objective) {
@@ -838,7 +834,7 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
     }
     rec.solver_status = socp::ToString(sol.status);
     rec.trust_radius_scale = radius_scale * widening;
-    if (!Usable(sol)) {
+    if (!UsableSolution(sol)) {
       rec.accepted = false;
       result.history.push_back(rec);
       result.status = ScpStatus::kSolverFailure;

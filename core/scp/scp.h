@@ -174,6 +174,12 @@ struct ScpResult {
   bool converged() const { return status == ScpStatus::kConverged; }
 };
 
+// Whether a subproblem solution can serve as the next iterate or guidance
+// command: optimal or optimal_inaccurate, or a solve that stopped early
+// (iteration limit, stalled progress) with finite x, primal and dual residuals
+// <= 1e-6 and relative gap <= 1e-3 (the next linearization corrects it).
+bool UsableSolution(const socp::Result& result);
+
 // Propagates the nominal dynamics from the initial state with a constant bank
 // (see ScpSettings::initial_guess_bank_deg) and samples it on the grid: the
 // initial guess of every algorithm.
