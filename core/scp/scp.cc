@@ -130,15 +130,15 @@ class Transcription {
     }
     const int terminal_states[5] = {models::kR, models::kTheta, models::kPhi, models::kGamma,
                                     models::kPsi};
-    // While the reference is farther from a terminal condition than 90 % of
-    // the trust region, the condition is moved to the edge of that reach
-    // (terminal continuation), so the subproblem stays feasible; once within
-    // reach the exact condition applies.
+    // While the reference is farther from a terminal condition than its reach
+    // (0.3 of the trust region, times the reach scale), the condition is moved
+    // to the edge of that reach (terminal continuation), so the subproblem
+    // stays feasible; once within reach the exact condition applies.
     terminal_exact_ = true;
     for (int t = 0; t < 5; ++t) {
       const int j = terminal_states[t];
-      const double reach =
-          0.3 * (settings_.algorithm == Algorithm::kLineSearch ? reach_[j] : delta[j]);
+      const double reach = 0.3 * terminal_reach_scale_ *
+                           (settings_.algorithm == Algorithm::kLineSearch ? reach_[j] : delta[j]);
       const double from = ref.x.back()[j];
       const double goal = std::clamp(target_[t], from - reach, from + reach);
       if (goal != target_[t]) terminal_exact_ = false;
@@ -472,10 +472,14 @@ class Transcription {
   bool terminal_exact_ = true;
   bool proximal_ = false;
   double proximal_weight_ = 0.0;
+  double terminal_reach_scale_ = 1.0;
 
  public:
   // The proximal weight of the next Build() (it decays over the iterations).
   void set_proximal_weight(double w) { proximal_weight_ = w; }
+  // The terminal continuation's reach of the next Build(), as a multiple of
+  // its nominal 0.3 of the trust region.
+  void set_terminal_reach_scale(double scale) { terminal_reach_scale_ = scale; }
 };
 
 }  // namespace
@@ -602,6 +606,7 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
                    "control_regularization",
                    "proximal_weight",
                    "proximal_decay",
+                   "step_acceleration",
                    "goldstein_parameter",
                    "contraction",
                    "max_line_search_steps",
@@ -640,6 +645,7 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
       node.GetDoubleIn("control_regularization", 0.0, 1e6, s.control_regularization);
   s.proximal_weight = node.GetDoubleIn("proximal_weight", 0.0, 1e6, s.proximal_weight);
   s.proximal_decay = node.GetDoubleIn("proximal_decay", 1e-3, 1.0, s.proximal_decay);
+  if (node.Has("step_acceleration")) s.step_acceleration = node.GetBool("step_acceleration");
   s.merit_dynamics_weight =
       node.GetDoubleIn("merit_dynamics_weight", 1e-12, 1e12, s.merit_dynamics_weight);
   s.merit_path_weight = node.GetDoubleIn("merit_path_weight", 1e-12, 1e12, s.merit_path_weight);
@@ -792,6 +798,7 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
   // doubled when it did not (a stall or a cycle), within [w/64, 64 w].
   double proximal_weight = settings.proximal_weight;
   double previous_change = std::numeric_limits<double>::infinity();
+  std::vector<Vector7> previous_step;
 
   ScpResult result;
   std::unique_ptr<socp::Solver> solver;
@@ -799,22 +806,27 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
   Iterate last = ref;
 
   for (int k = 1; k <= settings.max_iterations; ++k) {
-    // Solve the subproblem. If it is infeasible (the hard terminal conditions
-    // cannot be reached inside the trust region, typically from a poor initial
-    // guess), widen the trust region by 2x, up to 16x, for this iteration only.
+    // Solve the subproblem. If it is infeasible, retry this iteration: first
+    // with the trust region widened by 2x, up to 16x (when the exact terminal
+    // conditions lie just outside it, typically from a poor initial guess),
+    // then, back at 1x, with the terminal continuation's reach halved, down
+    // to 1/16 (when the linearization about a poor reference cannot reach the
+    // target that far in one step, so the continuation must move it less).
     tr.set_proximal_weight(proximal_weight);
     socp::Result sol;
     double widening = 1.0;
+    double reach_scale = 1.0;
     IterationRecord rec;
     rec.iteration = k;
-    for (;;) {
+    for (int attempt = 0;; ++attempt) {
+      tr.set_terminal_reach_scale(reach_scale);
       const socp::Problem prob = tr.Build(ref, box * (radius_scale * widening));
       if (!settings.export_directory.empty()) {
         socp::WriteCbfFile(
             socp::FromProblem(prob),
-            widening == 1.0 ? fmt::format("{}/iteration_{:03d}.cbf", settings.export_directory, k)
-                            : fmt::format("{}/iteration_{:03d}_widened_{:g}.cbf",
-                                          settings.export_directory, k, widening));
+            attempt == 0 ? fmt::format("{}/iteration_{:03d}.cbf", settings.export_directory, k)
+                         : fmt::format("{}/iteration_{:03d}_widened_{:g}_reach_{:g}.cbf",
+                                       settings.export_directory, k, widening, reach_scale));
       }
       if (!solver) {
         solver = std::make_unique<socp::Solver>(prob, settings.solver);
@@ -829,8 +841,15 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
       rec.solver_time_s += sol.solve_time_s + sol.setup_time_s;
       const bool infeasible = sol.status == socp::Status::kPrimalInfeasible ||
                               sol.status == socp::Status::kPrimalInfeasibleInaccurate;
-      if (!infeasible || widening >= 16.0) break;
-      widening *= 2.0;
+      if (!infeasible) break;
+      if (widening < 16.0 && reach_scale == 1.0) {
+        widening *= 2.0;
+      } else if (reach_scale > 1.0 / 16.0) {
+        widening = 1.0;
+        reach_scale *= 0.5;
+      } else {
+        break;
+      }
     }
     rec.solver_status = socp::ToString(sol.status);
     rec.trust_radius_scale = radius_scale * widening;
@@ -848,15 +867,49 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
     rec.max_change = ToSiPerState(change, s);
     const bool small = k > 1 && tr.terminal_exact() && (change.array() <= tolerance.array()).all();
     const double normalized_change = (change.array() / tolerance.array()).maxCoeff();
+    // The cosine between this full step z - ref and the previous one, both in
+    // units of the tolerance (0 when there is no previous step).
+    double step_cosine = 0.0;
+    {
+      double dot = 0.0, norm_now = 0.0, norm_before = 0.0;
+      const bool have_previous = previous_step.size() == z.x.size();
+      previous_step.resize(z.x.size());
+      for (std::size_t i = 0; i < z.x.size(); ++i) {
+        const Vector7 step = (z.x[i] - ref.x[i]).cwiseQuotient(tolerance);
+        if (have_previous) {
+          dot += step.dot(previous_step[i]);
+          norm_now += step.squaredNorm();
+          norm_before += previous_step[i].squaredNorm();
+        }
+        previous_step[i] = step;
+      }
+      if (norm_now > 0.0 && norm_before > 0.0)
+        step_cosine = dot / std::sqrt(norm_now * norm_before);
+    }
+    const bool accelerate = settings.algorithm == Algorithm::kBasic &&
+                            settings.StepAcceleration() && tr.terminal_exact() && !small;
     if (tr.terminal_exact()) {
       const double w0 = settings.proximal_weight;
-      proximal_weight = normalized_change <= settings.proximal_decay * previous_change
-                            ? std::max(w0 / 64.0, 0.5 * proximal_weight)
-                            : std::min(64.0 * w0, 2.0 * proximal_weight);
+      const bool shrank = normalized_change <= settings.proximal_decay * previous_change;
+      // A steady drift (aligned steps) is not a cycle: the weight is then
+      // not raised, which would only slow the drift down further.
+      const bool steady = accelerate && step_cosine > 0.9;
+      if (shrank) {
+        proximal_weight = std::max(w0 / 64.0, 0.5 * proximal_weight);
+      } else if (!steady) {
+        proximal_weight = std::min(64.0 * w0, 2.0 * proximal_weight);
+      }
       previous_change = normalized_change;
     }
 
     Iterate accepted = z;
+    if (accelerate && step_cosine < -0.3) {
+      accepted = ref.Axpy(0.5, z);  // a reversal: the midpoint damps the oscillation
+      rec.step_length = 0.5;
+    } else if (accelerate && step_cosine > 0.95) {
+      accepted = ref.Axpy(2.0, z);  // a steady drift: extrapolate along it
+      rec.step_length = 2.0;
+    }
     if (settings.algorithm == Algorithm::kLineSearch && !small) {
       // Backtracking along p = z - ref with the Goldstein sufficient-decrease test.
       const double eps = 1e-6;

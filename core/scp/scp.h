@@ -87,6 +87,23 @@ struct ScpSettings {
   // tolerance) fell below proximal_decay times the previous one, and doubled
   // otherwise, within [proximal_weight / 64, 64 proximal_weight].
   double proximal_decay = 0.6;
+  // Step acceleration of the basic algorithm (once the exact terminal
+  // conditions apply). With c the cosine between the last two full steps
+  // (in units of the tolerance), the next linearization point is the
+  // midpoint of the step when c < -0.3 (a reversal, the start of a cycle)
+  // and twice the step when c > 0.95 (a steady drift, which the proximal
+  // term slows down); the proximal weight is then not raised either.
+  // Convergence is still judged on the full step z - ref, and a converged
+  // trajectory is a subproblem's solution z, so this changes the path, not
+  // the criterion. Unset: on for the min-heat-load objective, whose
+  // integral cost leaves a long shallow valley that the plain iteration
+  // crawls along (not converged in 30 iterations), and off for the
+  // final-speed objectives, which their terminal constraints pin down and
+  // which converge faster without it. See README ("SCP details").
+  std::optional<bool> step_acceleration;
+  bool StepAcceleration() const {
+    return step_acceleration.value_or(objective == Objective::kMinHeatLoad);
+  }
   double slack_weight = 0.01;            // w_s (5.2)
   double merit_dynamics_weight = 100.0;  // mu_1
   double merit_path_weight = 100.0;      // mu_2

@@ -21,6 +21,13 @@ struct Fixture {
   mission::Mission mission = mission::LoadMission(kMission);
   models::EntryModel model{mission.model};
   ScpProblem problem = ProblemFromMission(mission, model.scaling());
+
+  // The same mission with another target (the benchmark lists only one).
+  void Retarget(double longitude_deg, double latitude_deg) {
+    mission.target.longitude_deg = longitude_deg;
+    mission.target.latitude_deg = latitude_deg;
+    problem = ProblemFromMission(mission, model.scaling());
+  }
 };
 
 ScpResult RunScp(const Fixture& f, Objective objective, Algorithm algorithm, int intervals = 200) {
@@ -35,11 +42,12 @@ ScpResult RunScp(const Fixture& f, Objective objective, Algorithm algorithm, int
 void ExpectFeasible(const Fixture& f, const ScpResult& r) {
   const plant::FlightState last = plant::FlightState::FromScaled(
       r.trajectory.x.back(), r.trajectory.time_s.back(), f.model.scaling());
-  EXPECT_NEAR(last.altitude_m, 25000.0, 10.0);
-  EXPECT_NEAR(last.longitude_deg, 12.0, 0.01);
-  EXPECT_NEAR(last.latitude_deg, 70.0, 0.01);
-  EXPECT_NEAR(last.flight_path_deg, -10.0, 0.01);
-  EXPECT_NEAR(last.heading_deg, 90.0, 0.01);
+  const mission::Target& t = f.mission.target;
+  EXPECT_NEAR(last.altitude_m, t.altitude_m, 10.0);
+  EXPECT_NEAR(last.longitude_deg, t.longitude_deg, 0.01);
+  EXPECT_NEAR(last.latitude_deg, t.latitude_deg, 0.01);
+  EXPECT_NEAR(last.flight_path_deg, t.flight_path_deg, 0.01);
+  EXPECT_NEAR(last.heading_deg, t.heading_deg, 0.01);
   const mission::Limits& lim = f.mission.limits;
   for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
     const models::PathValues p = f.model.Path(r.trajectory.x[i]);
@@ -114,10 +122,45 @@ TEST(Scp, MaximumFinalSpeedTrustRegionReproducesSection56) {
 TEST(Scp, MinimumHeatLoadBasicReachesExample2) {
   const Fixture f;
   const ScpResult r = RunScp(f, Objective::kMinHeatLoad, Algorithm::kBasic);
+  EXPECT_TRUE(r.converged()) << r.message;
+  EXPECT_LE(r.iterations, 30);
   // Published 1306.25 in the seed's unit (kW/m^2 over dimensionless time);
   // an independent implementation of the benchmark model finds 1310-1312.
-  EXPECT_NEAR(r.heat_load_seed_units / 1311.0, 1.0, 0.01) << r.heat_load_seed_units;
+  EXPECT_NEAR(r.heat_load_seed_units / 1311.0, 1.0, 0.005) << r.heat_load_seed_units;
   EXPECT_NEAR(r.objective_value, r.heat_load_seed_units * 1e3 * f.model.scaling().time_s(), 1.0);
+  ExpectFeasible(f, r);
+  ExpectPropagationClose(f, r);
+}
+
+TEST(Scp, MinimumHeatLoadWithoutStepAccelerationCrawls) {
+  // The reason step acceleration is on for this objective: without it the
+  // basic iteration is still moving (slowly, along one direction) after 30
+  // iterations, and its objective is still above the accelerated optimum.
+  const Fixture f;
+  ScpSettings s;
+  s.objective = Objective::kMinHeatLoad;
+  s.step_acceleration = false;
+  const ScpResult plain = Optimize(f.model, f.problem, s);
+  const ScpResult accelerated = RunScp(f, Objective::kMinHeatLoad, Algorithm::kBasic);
+  EXPECT_FALSE(plain.converged());
+  EXPECT_GT(plain.heat_load_seed_units, accelerated.heat_load_seed_units);
+}
+
+TEST(Scp, ConvergesForOtherTargets) {
+  // 10 deg / 68 deg: both basic objectives converge.
+  Fixture f;
+  f.Retarget(10.0, 68.0);
+  for (Objective o : {Objective::kMinFinalSpeed, Objective::kMinHeatLoad}) {
+    const ScpResult r = RunScp(f, o, Algorithm::kBasic);
+    EXPECT_TRUE(r.converged()) << ToString(o) << ": " << r.message;
+    ExpectFeasible(f, r);
+  }
+  // 13 deg / 70.5 deg: the first subproblem about the initial guess is
+  // infeasible whatever the trust region; the retry with a shorter terminal
+  // reach recovers it (this ended "solver_failure" before).
+  f.Retarget(13.0, 70.5);
+  const ScpResult r = RunScp(f, Objective::kMinHeatLoad, Algorithm::kBasic);
+  EXPECT_TRUE(r.converged()) << r.message;
   ExpectFeasible(f, r);
 }
 
@@ -185,6 +228,18 @@ TEST(ScpSettings, ValidationAndParsing) {
   EXPECT_EQ(parsed.intervals, 100);
   EXPECT_EQ(parsed.algorithm, Algorithm::kTrustRegion);
   EXPECT_EQ(parsed.Tolerance()[0], 200.0);
+  // Step acceleration: unset means on for min-heat-load only; an explicit
+  // value wins.
+  EXPECT_FALSE(parsed.StepAcceleration());
+  const ConfigNode heat =
+      ConfigNode::LoadString("optimizer:\n  objective: min-heat-load\n", "m.yaml");
+  EXPECT_TRUE(ParseScpSettings(heat.Child("optimizer")).StepAcceleration());
+  const ConfigNode off = ConfigNode::LoadString(
+      "optimizer:\n  objective: min-heat-load\n  step_acceleration: false\n", "m.yaml");
+  EXPECT_FALSE(ParseScpSettings(off.Child("optimizer")).StepAcceleration());
+  const ConfigNode bad =
+      ConfigNode::LoadString("optimizer:\n  step_acceleration: sometimes\n", "m.yaml");
+  EXPECT_THROW(ParseScpSettings(bad.Child("optimizer")), InputError);
 }
 
 }  // namespace
