@@ -153,6 +153,8 @@ int RunSimulate(const SimulateArgs& args) {
                                {"heading_deg", change->target.heading_deg}}}};
     }
     j["cycles"] = CyclesJson(outcome.cycles);
+    j["lift_up"] = {{"margin_heat_rate", outcome.lift_up.margin_heat_rate},
+                    {"range_margin_m", outcome.lift_up.range_margin_m}};
     j["solver"] = {{"calls", outcome.solver_calls},
                    {"failures", outcome.solver_failures},
                    {"time_max_s", outcome.solver_time_max_s},

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <exception>
+#include <optional>
 
 #include "core/common/error.h"
 #include "core/scp/verification.h"
@@ -25,8 +26,9 @@ void ClosedLoopSettings::Validate() const {
 
 ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::ScpSettings& base) {
   node.ExpectOnly({"mode", "cycles", "intervals_per_cycle", "terminal_weight", "state_weight",
-                   "control_weight", "error_tolerance", "bank_error_max_deg", "path_slack_weight",
-                   "export_directory", "objective", "bank_deg"});
+                   "bank_state_weight", "control_weight", "error_tolerance", "bank_error_max_deg",
+                   "path_slack_weight", "export_directory", "objective", "bank_deg",
+                   "linearize_about_plan"});
   ClosedLoopSettings s;
   s.reference = base;
   s.cycles = static_cast<int>(node.GetIntIn("cycles", 1, 1000, s.cycles));
@@ -35,6 +37,8 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
   s.tracking.terminal_weight =
       node.GetDoubleIn("terminal_weight", 0.0, 1e9, s.tracking.terminal_weight);
   s.tracking.state_weight = node.GetDoubleIn("state_weight", 0.0, 1e9, s.tracking.state_weight);
+  s.tracking.bank_state_weight =
+      node.GetDoubleIn("bank_state_weight", 0.0, 1e9, s.tracking.bank_state_weight);
   s.tracking.control_weight =
       node.GetDoubleIn("control_weight", 1e-12, 1e9, s.tracking.control_weight);
   s.tracking.bank_error_max_deg =
@@ -42,6 +46,7 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
   s.tracking.path_slack_weight =
       node.GetDoubleIn("path_slack_weight", 1e-6, 1e12, s.tracking.path_slack_weight);
   s.tracking.export_directory = node.GetString("export_directory", "");
+  s.linearize_about_plan = node.GetBool("linearize_about_plan", s.linearize_about_plan);
   if (node.Has("error_tolerance")) {
     const ConfigNode e = node.Child("error_tolerance");
     e.ExpectOnly({"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s", "flight_path_deg",
@@ -121,6 +126,7 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
     const double cycle_s = (tf - t0) / settings_.cycles;
     scp::NodeTrajectory reference = reference_;
     plant::BankCommand command = CommandFrom(reference);  // the last good command
+    scp::NodeTrajectory last_plan;                        // the last good tracking plan
     bool changed = false;
     for (int k = 0; k < settings_.cycles; ++k) {
       const double tk = t0 + k * cycle_s;
@@ -164,8 +170,12 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
         }
       }
       const scp::NodeTrajectory grid = Resample(reference, tk, tf, intervals);
-      const TrackingResult tr =
-          SolveTracking(model, grid, x_nav, mission_.limits, settings_.tracking);
+      std::optional<scp::NodeTrajectory> about;
+      if (!online_ && settings_.linearize_about_plan && last_plan.size() >= 2) {
+        about = Resample(last_plan, tk, tf, intervals);
+      }
+      const TrackingResult tr = SolveTracking(model, grid, x_nav, mission_.limits,
+                                              settings_.tracking, about ? &*about : nullptr);
       ++out.solver_calls;
       rec.tracking_solve_s = tr.solve_time_s;
       rec.tracking_iterations = tr.iterations;
@@ -174,6 +184,7 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
       out.solver_time_max_s = std::max(out.solver_time_max_s, tr.solve_time_s);
       if (tr.usable) {
         command = CommandFrom(tr.plan);
+        last_plan = tr.plan;
       } else {
         ++out.solver_failures;
         rec.fallback = true;
@@ -186,6 +197,7 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
     const plant::FlightSummary summary = plant.Summary();
     out.report = mission::Evaluate(flown_mission, summary);
     out.trajectory = plant.trajectory();
+    out.lift_up = FlyLiftUp(mission_, flown_mission.target, model, setup);
     // A completed flight is a trial outcome even when some cycles fell back
     // to the last good command: the fallbacks are counted in solver_failures
     // and flagged per cycle, and the flight's margins speak for themselves.

@@ -28,6 +28,16 @@ struct ClosedLoopSettings {
   int cycles = 20;  // kG
   int intervals_per_cycle = 20;
   TrackingSettings tracking;
+  // Offline guidance: linearize each cycle's tracking problem about the
+  // previous cycle's plan (true) instead of about the fixed reference (false,
+  // Problem 6.1 as printed). The cost still measures the distance to the
+  // reference; only the model the correction is computed with changes. On
+  // 200 Table 6.1 trials (same draws) it held dynamic pressure and normal
+  // load more often (margins up significantly, terminal flight-path and
+  // heading errors near zero) but reached the target less often (76 against
+  // 85 within 10 km), so it is off by default; see README ("Guidance").
+  // Online guidance always linearizes about its fresh reference.
+  bool linearize_about_plan = false;
   // The per-cycle reference SOCP of online guidance (its objective, trust
   // region and solver settings; the grid and iteration count are set per cycle).
   scp::ScpSettings reference;

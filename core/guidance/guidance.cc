@@ -21,6 +21,25 @@ const char* ToString(TrialStatus status) {
   return "unknown";
 }
 
+LiftUpBounds FlyLiftUp(const mission::Mission& mission, const mission::Target& target,
+                       const models::EntryModel& model, const TrialSetup& setup) {
+  const plant::FlightSummary flight =
+      plant::Fly(model, setup.environment, mission.plant, setup.initial_state,
+                 plant::BankCommand::Constant(0.0), mission.flight_time_s, nullptr);
+  LiftUpBounds b;
+  if (!flight.ok()) return b;
+  const double radius_m = mission.model.planet.radius_m;
+  const plant::FlightState& entry = setup.initial_state;
+  const plant::FlightState& end = flight.final_state;
+  b.margin_heat_rate = 1.0 - flight.heat_rate_W_m2.value / mission.limits.heat_rate_W_m2;
+  b.range_margin_m =
+      mission::GreatCircleDistance_m(radius_m, entry.longitude_deg, entry.latitude_deg,
+                                     end.longitude_deg, end.latitude_deg) -
+      mission::GreatCircleDistance_m(radius_m, entry.longitude_deg, entry.latitude_deg,
+                                     target.longitude_deg, target.latitude_deg);
+  return b;
+}
+
 OpenLoopGuidance::OpenLoopGuidance(const mission::Mission& mission,
                                    std::shared_ptr<const models::EntryModel> model,
                                    plant::BankCommand command)
@@ -38,6 +57,7 @@ TrialOutcome OpenLoopGuidance::Fly(const TrialSetup& setup) const {
       out.status = TrialStatus::kIntegratorFailure;
       out.failure_reason = flight.message;
     }
+    out.lift_up = FlyLiftUp(mission_, mission_.target, *model_, setup);
   } catch (const std::exception& e) {
     out.status = TrialStatus::kException;
     out.failure_reason = e.what();

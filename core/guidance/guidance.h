@@ -10,6 +10,7 @@
 
 #include <array>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,6 +63,23 @@ struct CycleRecord {
   bool fallback = false;  // guidance kept the last good command
 };
 
+// What full lift up (bank 0 from entry to the final time) achieves in a
+// trial's own environment and from its own entry state. It is an indicator of
+// what any guidance can do there, not a proof: full lift up keeps the first
+// heat pulse close to the lowest peak any bank history reaches (within about
+// 0.1 % on the nominal mission, see the benchmark page) and flies about the
+// farthest downrange. A negative margin says the limit or the target is
+// practically out of reach for this trial, whatever the guidance does.
+struct LiftUpBounds {
+  // 1 - peak heat rate / limit of the lift-up flight.
+  double margin_heat_rate = std::numeric_limits<double>::quiet_NaN();
+  // The lift-up flight's ground range from the entry point minus the target's
+  // (great circles on the planet's radius), m.
+  double range_margin_m = std::numeric_limits<double>::quiet_NaN();
+};
+LiftUpBounds FlyLiftUp(const mission::Mission& mission, const mission::Target& target,
+                       const models::EntryModel& model, const TrialSetup& setup);
+
 struct TrialOutcome {
   TrialStatus status = TrialStatus::kOk;
   std::string failure_reason;
@@ -73,6 +91,7 @@ struct TrialOutcome {
   double solver_time_max_s = 0.0;
   double solver_time_total_s = 0.0;
   double wall_time_s = 0.0;
+  LiftUpBounds lift_up;  // NaN when the trial did not get that far
 };
 
 class Guidance {

@@ -16,7 +16,8 @@ using models::kDegToRad;
 using models::Vector7;
 
 void TrackingSettings::Validate() const {
-  if (!(terminal_weight >= 0.0) || !(state_weight >= 0.0) || !(control_weight > 0.0)) {
+  if (!(terminal_weight >= 0.0) || !(state_weight >= 0.0) || !(bank_state_weight >= 0.0) ||
+      !(control_weight > 0.0)) {
     throw ApiError("TrackingSettings: weights must be >= 0 (control_weight > 0)");
   }
   for (double e : error_tolerance) {
@@ -50,11 +51,26 @@ scp::NodeTrajectory Resample(const scp::NodeTrajectory& reference, double t0_s, 
 
 TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTrajectory& ref,
                              const Vector7& x_now, const mission::Limits& limits,
-                             const TrackingSettings& settings) {
+                             const TrackingSettings& settings,
+                             const scp::NodeTrajectory* linearization) {
   const models::Scaling& s = model.scaling();
   const int nodes = static_cast<int>(ref.size());
   const int m = nodes - 1;
   if (m < 1) throw ApiError("SolveTracking: the reference needs at least two nodes");
+  // The trajectory the error dynamics and path constraints are linearized
+  // about: the reference itself, or the given one (on the same grid). The
+  // cost and the error bounds always measure the distance to the reference,
+  // through the offsets lin - ref.
+  const scp::NodeTrajectory& lin = linearization ? *linearization : ref;
+  if (lin.size() != ref.size()) {
+    throw ApiError("SolveTracking: the linearization trajectory must be on the reference's grid");
+  }
+  std::vector<Vector7> off(static_cast<std::size_t>(nodes));
+  std::vector<double> uoff(static_cast<std::size_t>(nodes));
+  for (std::size_t k = 0; k < off.size(); ++k) {
+    off[k] = lin.x[k] - ref.x[k];
+    uoff[k] = lin.u[k] - ref.u[k];
+  }
   const double dt = s.TimeToScaled(ref.time_s[1] - ref.time_s[0]);
   // Variables: dx_i (7), du_i (1), running-cost epigraphs c_i, terminal c_T.
   auto DX = [&](int i, int j) { return 7 * i + j; };
@@ -67,7 +83,7 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   std::vector<double> b, h;
   int arow = 0, grow = 0;
   // Initial error.
-  const Vector7 e0 = x_now - ref.x[0];
+  const Vector7 e0 = x_now - lin.x[0];
   for (int j = 0; j < 7; ++j) {
     a.emplace_back(arow++, DX(0, j), 1.0);
     b.push_back(e0[j]);
@@ -79,13 +95,13 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   std::vector<Vector7> f(static_cast<std::size_t>(nodes));
   for (int i = 0; i < nodes; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    jac[k] = model.Jacobian(ref.x[k], true);
-    f[k] = model.Drift(ref.x[k]) + model.RotationTerms(ref.x[k]);
-    f[k][models::kSigma] += ref.u[k];
+    jac[k] = model.Jacobian(lin.x[k], true);
+    f[k] = model.Drift(lin.x[k]) + model.RotationTerms(lin.x[k]);
+    f[k][models::kSigma] += lin.u[k];
   }
   for (int i = 0; i < m; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const Vector7 defect = ref.x[k + 1] - ref.x[k] - 0.5 * dt * (f[k] + f[k + 1]);
+    const Vector7 defect = lin.x[k + 1] - lin.x[k] - 0.5 * dt * (f[k] + f[k + 1]);
     for (int j = 0; j < 7; ++j) {
       for (int l = 0; l < 7; ++l) {
         a.emplace_back(arow, DX(i, l), -(j == l ? 1.0 : 0.0) - 0.5 * dt * jac[k](j, l));
@@ -110,7 +126,7 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   const double rate_max = limits.bank_rate_max_deg_s * kDegToRad * s.time_s();
   for (int i = 0; i < nodes; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const models::PathValues p = model.Path(ref.x[k]);
+    const models::PathValues p = model.Path(lin.x[k]);
     const double values[3] = {p.heat_rate_W_m2, p.dynamic_pressure_Pa, p.normal_load_g};
     const Vector7* grads[3] = {&p.heat_rate_gradient, &p.dynamic_pressure_gradient,
                                &p.normal_load_gradient};
@@ -121,12 +137,13 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
          1.0 - values[c] / lim[c]);
     }
     le({{SL(i), -1.0}}, 0.0);
-    le({{DX(i, models::kSigma), 1.0}}, settings.bank_error_max_deg * kDegToRad);
-    le({{DX(i, models::kSigma), -1.0}}, settings.bank_error_max_deg * kDegToRad);
-    le({{DX(i, models::kSigma), 1.0}}, sigma_max - ref.x[k][models::kSigma]);
-    le({{DX(i, models::kSigma), -1.0}}, sigma_max + ref.x[k][models::kSigma]);
-    le({{DU(i), 1.0}}, rate_max - ref.u[k]);
-    le({{DU(i), -1.0}}, rate_max + ref.u[k]);
+    const double bank_error_max = settings.bank_error_max_deg * kDegToRad;
+    le({{DX(i, models::kSigma), 1.0}}, bank_error_max - off[k][models::kSigma]);
+    le({{DX(i, models::kSigma), -1.0}}, bank_error_max + off[k][models::kSigma]);
+    le({{DX(i, models::kSigma), 1.0}}, sigma_max - lin.x[k][models::kSigma]);
+    le({{DX(i, models::kSigma), -1.0}}, sigma_max + lin.x[k][models::kSigma]);
+    le({{DU(i), 1.0}}, rate_max - lin.u[k]);
+    le({{DU(i), -1.0}}, rate_max + lin.u[k]);
   }
   const int orthant = grow;
   std::vector<int> socs;
@@ -145,7 +162,8 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   // at the fixed first node).
   for (int i = 1; i < nodes; ++i) {
     cone_row({}, 1.0);
-    for (int j = 0; j < 6; ++j) cone_row({{DX(i, j), 1.0 / eps[j]}}, 0.0);
+    const auto k = static_cast<std::size_t>(i);
+    for (int j = 0; j < 6; ++j) cone_row({{DX(i, j), 1.0 / eps[j]}}, off[k][j] / eps[j]);
     socs.push_back(7);
   }
   // Running costs: c_i >= w dt (Q |dx_i|^2 + R du_i^2), as
@@ -153,13 +171,18 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   for (int i = 0; i < nodes; ++i) {
     const double w = (i == 0 || i == m ? 0.5 : 1.0) * dt;
     const double sq = 2.0 * std::sqrt(w * settings.state_weight);
+    const double sb = 2.0 * std::sqrt(w * settings.bank_state_weight);
     // The bank-rate error is weighted in rad/s (the scaled rate divided by
     // the time unit), the states in the optimizer's dimensionless units.
     const double sr = 2.0 * std::sqrt(w * settings.control_weight) / s.time_s();
     cone_row({{C(i), 1.0}}, 1.0);
     cone_row({{C(i), 1.0}}, -1.0);
-    for (int j = 0; j < 7; ++j) cone_row({{DX(i, j), sq}}, 0.0);
-    cone_row({{DU(i), sr}}, 0.0);
+    const auto k = static_cast<std::size_t>(i);
+    for (int j = 0; j < 7; ++j) {
+      const double weight = j == models::kSigma ? sb : sq;
+      cone_row({{DX(i, j), weight}}, weight * off[k][j]);
+    }
+    cone_row({{DU(i), sr}}, sr * uoff[k]);
     socs.push_back(10);
   }
   // Terminal cost c_T >= P |dx_M|^2.
@@ -167,7 +190,7 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
     const double sp = 2.0 * std::sqrt(settings.terminal_weight);
     cone_row({{CT, 1.0}}, 1.0);
     cone_row({{CT, 1.0}}, -1.0);
-    for (int j = 0; j < 7; ++j) cone_row({{DX(m, j), sp}}, 0.0);
+    for (int j = 0; j < 7; ++j) cone_row({{DX(m, j), sp}}, sp * off.back()[j]);
     socs.push_back(9);
   }
   socp::Problem prob;
@@ -197,7 +220,7 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   out.solve_time_s = r.setup_time_s + r.solve_time_s;
   out.usable = scp::UsableSolution(r) && r.x.size() == n;
   if (!out.usable) return out;
-  out.plan = ref;
+  out.plan = lin;
   for (int i = 0; i < nodes; ++i) {
     const auto k = static_cast<std::size_t>(i);
     for (int j = 0; j < 7; ++j) out.plan.x[k][j] += r.x[DX(i, j)];

@@ -9,6 +9,8 @@
 // trapezoidal defect so that the linear model reproduces the nonlinear one
 // along the reference. The QCQP
 //   minimize   dx_M' P dx_M + sum_i w_i dt (dx_i' Q dx_i + R du_i^2)
+// (Q diagonal: state_weight on the six flight states, bank_state_weight on
+// the bank)
 // (states dimensionless, dt in the dimensionless time unit, the bank-rate
 // error du in rad/s)
 //   subject to dx_0 = x(t_k) - x_r(t_k), the error dynamics,
@@ -27,14 +29,22 @@
 namespace corridor::guidance {
 
 struct TrackingSettings {
-  // P. The seed uses 50 I in its own (unstated) units; with the states in the
-  // optimizer's dimensionless units and R on the bank rate in rad/s, 50 leaves
-  // an 87 km miss under offline tracking of the Table 6.1 case 1
-  // dispersions; 500 about 13 km, while larger weights (5000: 7 km) make
-  // online guidance trade the dynamic-pressure limit for the target under
-  // case 2 (see README, "Guidance").
+  // P. The seed uses 50 I in its own (unstated) units. With the states in the
+  // optimizer's dimensionless units and R on the bank rate in rad/s, 500
+  // reaches the target within about a kilometre under offline tracking of the
+  // Table 6.1 case 1 dispersions (50: 0.8 km as well, but with less margin on
+  // the terminal altitude); see README, "Guidance".
   double terminal_weight = 500.0;
-  double state_weight = 1.0;    // Q = I
+  // Q on the six flight states (altitude, longitude, latitude, speed,
+  // flight-path and heading angle), all dimensionless.
+  double state_weight = 1.0;
+  // Q's entry for the bank angle, which is both a state and, through its rate,
+  // the control. An error of a few degrees of bank is 1e4 times costlier in
+  // radians than kilometres of position in the dimensionless units; with the
+  // bank weighted like the flight states (Q = I) the law declines to correct
+  // and misses by 13 km under case 1. 0.01 (100 times lighter) lets it steer
+  // while the bank-error bound below still keeps the correction small.
+  double bank_state_weight = 0.01;
   double control_weight = 1.0;  // R = 1
   // The state-error tolerance epsilon of the six flight states, in user units
   // (the bank entry is ignored: see bank_error_max_deg).
@@ -70,8 +80,16 @@ struct TrackingResult {
 // Solves the tracking QCQP from the (navigated) state `x_now` (dimensionless
 // 7-state, bank included) about `reference`, which must already be on the
 // tracking grid starting at the current time.
+//
+// The error dynamics and the path constraints are linearized about
+// `linearization` when given (a trajectory on the same grid, typically the
+// previous cycle's plan), else about the reference; either way the cost, the
+// bank-error bound and the state-error tolerance measure the distance to the
+// reference. Linearizing about the plan keeps the model valid when the
+// flight has drifted far from the reference (see ClosedLoopSettings).
 TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTrajectory& reference,
                              const models::Vector7& x_now, const mission::Limits& limits,
-                             const TrackingSettings& settings);
+                             const TrackingSettings& settings,
+                             const scp::NodeTrajectory* linearization = nullptr);
 
 }  // namespace corridor::guidance

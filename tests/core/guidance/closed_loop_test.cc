@@ -1,10 +1,12 @@
-// Tests of core/guidance/closed_loop.cc (and tracking.cc): Wang (2018)
+// Tests of core/guidance/closed_loop.cc (and mission_change.cc): Wang (2018)
 // chapter 6 flown against the CVODE plant. Every check reads the plant's own
 // trajectory, never the optimizer's prediction.
 #include "core/guidance/closed_loop.h"
 
 #include <gtest/gtest.h>
 
+#include "core/common/config_node.h"
+#include "core/common/error.h"
 #include "core/guidance/mission_change.h"
 #include "core/scp/verification.h"
 #include "dispersions/dispersion_set.h"
@@ -115,9 +117,26 @@ TEST_F(ClosedLoop, OfflineTrackingHoldsLimitsAndReachesTargetUnderCase1) {
   EXPECT_GE(o.report.margin_heat_rate, 0.0);
   EXPECT_GE(o.report.margin_dynamic_pressure, 0.0);
   EXPECT_GE(o.report.margin_normal_load, 0.0);
-  ExpectReachesTarget(o, mission_->target, 15e3);
+  // About 0.5 km with the bank entry of Q at 0.01 (13 km with Q = I).
+  ExpectReachesTarget(o, mission_->target, 3e3);
+  EXPECT_NEAR(o.report.flight.final_state.altitude_m, mission_->target.altitude_m, 500.0);
   EXPECT_LT(o.report.miss_distance_m, 0.25 * open.report.miss_distance_m);
   EXPECT_EQ(o.cycles.size(), 20u);
+}
+
+TEST_F(ClosedLoop, OfflineTrackingLinearizedAboutThePlanUnderCase1) {
+  ClosedLoopSettings settings = *settings_;
+  settings.linearize_about_plan = true;
+  const ClosedLoopGuidance g(*mission_, model_, settings, false, *reference_);
+  const TrialOutcome o = g.Fly(Setup("case1"));
+  EXPECT_EQ(o.status, TrialStatus::kOk) << o.failure_reason;
+  EXPECT_GE(o.report.margin_heat_rate, 0.0);
+  EXPECT_GE(o.report.margin_dynamic_pressure, 0.0);
+  EXPECT_GE(o.report.margin_normal_load, 0.0);
+  ExpectReachesTarget(o, mission_->target, 3e3);
+  // Its terminal flight-path angle is closer than the reference-linearized
+  // law's (about 0.2 deg against 0.9 deg).
+  EXPECT_NEAR(o.report.flight_path_error_deg, 0.0, 0.5);
 }
 
 TEST_F(ClosedLoop, OnlineTrackingReachesTargetUnderCase1And2) {
@@ -148,7 +167,7 @@ TEST_F(ClosedLoop, OnlineGuidanceRetargetsForMissionChanges) {
     setup.mission_change = NamedMissionChange(name, mission_->target);
     ASSERT_TRUE(setup.mission_change);
     const TrialOutcome o = FlyClosed(true, setup);
-    ExpectReachesTarget(o, setup.mission_change->target, 10e3);
+    ExpectReachesTarget(o, setup.mission_change->target, 3e3);
     EXPECT_GE(o.report.margin_heat_rate, -0.01) << name;
     EXPECT_GE(o.report.margin_dynamic_pressure, -0.01) << name;
     EXPECT_GE(o.report.margin_normal_load, -0.01) << name;
@@ -159,20 +178,31 @@ TEST_F(ClosedLoop, OnlineGuidanceReachesTargetWithNavigationErrors) {
   const TrialSetup setup = Setup("table6_1_online");
   ASSERT_TRUE(static_cast<bool>(setup.navigation_error));
   const TrialOutcome o = FlyClosed(true, setup);
-  ExpectReachesTarget(o, mission_->target, 15e3);
+  ExpectReachesTarget(o, mission_->target, 5e3);
 }
 
-TEST(Tracking, ResampleInterpolatesLinearly) {
-  scp::NodeTrajectory t;
-  t.time_s = {0.0, 10.0, 20.0};
-  t.x = {models::Vector7::Zero(), models::Vector7::Constant(1.0), models::Vector7::Constant(3.0)};
-  t.u = {0.0, 1.0, 3.0};
-  const scp::NodeTrajectory r = Resample(t, 5.0, 20.0, 3);
-  ASSERT_EQ(r.size(), 4u);
-  EXPECT_DOUBLE_EQ(r.time_s[1], 10.0);
-  EXPECT_DOUBLE_EQ(r.x[0][0], 0.5);
-  EXPECT_DOUBLE_EQ(r.x[2][3], 2.0);
-  EXPECT_DOUBLE_EQ(r.u[3], 3.0);
+TEST(ClosedLoopSettingsParsing, WeightsAndErrors) {
+  const scp::ScpSettings base;
+  const ConfigNode ok = ConfigNode::LoadString(
+      "guidance:\n  terminal_weight: 50\n  bank_state_weight: 1\n  cycles: 10\n", "g.yaml");
+  const ClosedLoopSettings s = ParseClosedLoopSettings(ok.Child("guidance"), base);
+  EXPECT_DOUBLE_EQ(s.tracking.terminal_weight, 50.0);
+  EXPECT_DOUBLE_EQ(s.tracking.bank_state_weight, 1.0);
+  EXPECT_DOUBLE_EQ(s.tracking.state_weight, 1.0);
+  EXPECT_EQ(s.cycles, 10);
+  EXPECT_FALSE(s.linearize_about_plan);
+  const ConfigNode plan =
+      ConfigNode::LoadString("guidance:\n  linearize_about_plan: true\n", "g.yaml");
+  EXPECT_TRUE(ParseClosedLoopSettings(plan.Child("guidance"), base).linearize_about_plan);
+  EXPECT_DOUBLE_EQ(ClosedLoopSettings{}.tracking.bank_state_weight, 0.01);
+  const ConfigNode bad = ConfigNode::LoadString("guidance:\n  bank_state_weight: -1\n", "g.yaml");
+  try {
+    ParseClosedLoopSettings(bad.Child("guidance"), base);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bank_state_weight"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("g.yaml:2"), std::string::npos) << e.what();
+  }
 }
 
 TEST(MissionChange, Table62Cases) {
