@@ -47,6 +47,16 @@ void PrintSummary(const reports::Report& r) {
   }
   std::cout << fmt::format("\n(demonstrated: one-sided {} % lower bound >= {})\n",
                            100.0 * r.options.confidence, r.options.target_probability);
+  if (r.attainability) {
+    const reports::Attainability& a = *r.attainability;
+    std::cout << fmt::format(
+        "\nout of reach at full lift up ({} trials): heat-rate limit in {}, target in {}\n"
+        "  heat rate not held in {}, of which {} out of reach; missed by > {:.0f} km in {}, of "
+        "which {} out of reach\n",
+        a.trials, a.heat_rate_out_of_reach, a.target_out_of_reach, a.heat_rate_not_held,
+        a.heat_rate_not_held_out_of_reach, a.miss_threshold_m / 1e3, a.missed,
+        a.missed_out_of_reach);
+  }
   if (!r.failures.empty()) {
     std::cout << "\nfailures\n";
     for (const reports::FailureGroup& g : r.failures) {

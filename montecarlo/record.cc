@@ -17,7 +17,7 @@ namespace corridor::montecarlo {
 namespace {
 
 constexpr std::uint32_t kMagic = 0x43524a31u;
-constexpr std::uint32_t kPayloadVersion = 1;
+constexpr std::uint32_t kPayloadVersion = 2;  // 2: the lift-up columns
 
 std::uint64_t Fnv1a(const std::string& bytes) {
   std::uint64_t h = 1469598103934665603ull;
@@ -136,6 +136,8 @@ const std::vector<DoubleColumn>& TrialDoubleColumns() {
       {"margin_heat_rate", "1"},
       {"margin_dynamic_pressure", "1"},
       {"margin_normal_load", "1"},
+      {"lift_up_margin_heat_rate", "1"},
+      {"lift_up_range_margin_m", "m"},
       {"solver_time_max_s", "s"},
       {"solver_time_total_s", "s"},
       {"wall_time_s", "s"},
@@ -195,6 +197,8 @@ TrialRecord MakeRecord(std::int64_t trial_index, std::vector<double> inputs,
               rep.margin_heat_rate,
               rep.margin_dynamic_pressure,
               rep.margin_normal_load,
+              o.lift_up.margin_heat_rate,
+              o.lift_up.range_margin_m,
               o.solver_time_max_s,
               o.solver_time_total_s,
               o.wall_time_s};

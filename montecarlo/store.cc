@@ -269,8 +269,14 @@ std::optional<TrialRecord> ReadStoredTrial(const std::string& path, std::int64_t
   r.status = file.OpenDataset("/trials/status").ReadRows<std::int32_t>(row, 1).at(0);
   r.failure_reason = file.OpenDataset("/trials/failure_reason").ReadRows<std::string>(row, 1).at(0);
   for (const DoubleColumn& c : TrialDoubleColumns()) {
-    r.values.push_back(
-        file.OpenDataset(std::string("/trials/") + c.name).ReadRows<double>(row, 1).at(0));
+    const std::string dataset = std::string("/trials/") + c.name;
+    if (!file.IsDataset(dataset)) {
+      throw InputError(path, 0, dataset,
+                       "expected this column, which stores written by Corridor before the "
+                       "lift-up bounds lack; run the campaign again with this version to rerun "
+                       "its trials");
+    }
+    r.values.push_back(file.OpenDataset(dataset).ReadRows<double>(row, 1).at(0));
   }
   r.solver_calls = file.OpenDataset("/trials/solver_calls").ReadRows<std::int32_t>(row, 1).at(0);
   r.solver_failures =

@@ -208,6 +208,26 @@ std::string render_html(const Report& r, const PlotSet& plots) {
   }
   o << "</table>\n";
 
+  if (r.attainability) {
+    const Attainability& a = *r.attainability;
+    o << "<h3 id=\"attainability\">What full lift up could do</h3>\n<p>Each trial's environment "
+         "and entry state flown at bank 0 throughout: an indicator of what any guidance could "
+         "do there. A negative lift-up margin means the limit or the target was practically out "
+         "of reach, whatever the guidance (counts over the "
+      << a.trials << " trials that did not fail).</p>\n";
+    o << "<table><tr><th class=\"l\"></th><th>trials</th><th>of which out of reach at full "
+         "lift up</th></tr>\n";
+    o << "<tr><td class=\"l\">all trials: heat-rate limit</td><td>" << a.trials << "</td><td>"
+      << a.heat_rate_out_of_reach << "</td></tr>\n";
+    o << "<tr><td class=\"l\">all trials: target range</td><td>" << a.trials << "</td><td>"
+      << a.target_out_of_reach << "</td></tr>\n";
+    o << "<tr><td class=\"l\">heat rate not held</td><td>" << a.heat_rate_not_held << "</td><td>"
+      << a.heat_rate_not_held_out_of_reach << "</td></tr>\n";
+    o << "<tr><td class=\"l\">missed by more than " << N(a.miss_threshold_m / 1e3) << " km</td><td>"
+      << a.missed << "</td><td>" << a.missed_out_of_reach << "</td></tr>\n";
+    o << "</table>\n";
+  }
+
   auto plot = [&](const std::string& id) {
     for (const Plot& p : plots.plots) {
       if (p.id == id) Figure(o, p);

@@ -278,6 +278,34 @@ Report build_report(const Store& store, const ReportOptions& options) {
   }
 
   report.footprint = ComputeFootprint(store, 0.9973);
+
+  const NumericColumn* heat_bound = store.find("lift_up_margin_heat_rate");
+  const NumericColumn* range_bound = store.find("lift_up_range_margin_m");
+  const NumericColumn* heat = store.find("margin_heat_rate");
+  const NumericColumn* miss = store.find("miss_distance_m");
+  if (heat_bound != nullptr && range_bound != nullptr && heat != nullptr && miss != nullptr) {
+    Attainability a;
+    for (std::size_t i = 0; i < store.trials(); ++i) {
+      if (store.status[i] != 0 || std::isnan(heat_bound->values[i]) ||
+          std::isnan(range_bound->values[i])) {
+        continue;
+      }
+      ++a.trials;
+      const bool heat_out = heat_bound->values[i] < 0.0;
+      const bool range_out = range_bound->values[i] < 0.0;
+      a.heat_rate_out_of_reach += heat_out ? 1 : 0;
+      a.target_out_of_reach += range_out ? 1 : 0;
+      if (!(heat->values[i] >= 0.0)) {
+        ++a.heat_rate_not_held;
+        a.heat_rate_not_held_out_of_reach += heat_out ? 1 : 0;
+      }
+      if (!(miss->values[i] <= a.miss_threshold_m)) {
+        ++a.missed;
+        a.missed_out_of_reach += range_out ? 1 : 0;
+      }
+    }
+    report.attainability = a;
+  }
   return report;
 }
 
@@ -374,6 +402,19 @@ nlohmann::json report_json(const Report& report) {
                       {"orientation_deg", Number(f.orientation_deg)}};
   } else {
     j["footprint"] = nullptr;
+  }
+  if (report.attainability) {
+    const Attainability& a = *report.attainability;
+    j["attainability"] = {{"trials", a.trials},
+                          {"heat_rate_out_of_reach", a.heat_rate_out_of_reach},
+                          {"heat_rate_not_held", a.heat_rate_not_held},
+                          {"heat_rate_not_held_out_of_reach", a.heat_rate_not_held_out_of_reach},
+                          {"target_out_of_reach", a.target_out_of_reach},
+                          {"miss_threshold_m", a.miss_threshold_m},
+                          {"missed", a.missed},
+                          {"missed_out_of_reach", a.missed_out_of_reach}};
+  } else {
+    j["attainability"] = nullptr;
   }
   return j;
 }

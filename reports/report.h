@@ -134,6 +134,24 @@ struct Footprint {
 
 inline constexpr double kFootprintRadiusKm = 6371.0088;
 
+// What full lift up could do in each trial (the lift_up_margin_heat_rate and
+// lift_up_range_margin_m columns, see core/guidance/guidance.h): how many
+// trials had the heat-rate limit or the target practically out of reach
+// whatever the guidance, and how many of the trials that broke the limit or
+// missed were among them. Counts are over the trials that did not fail and
+// have both lift-up values.
+struct Attainability {
+  std::size_t trials = 0;
+  std::size_t heat_rate_out_of_reach = 0;  // lift_up_margin_heat_rate < 0
+  std::size_t heat_rate_not_held = 0;      // margin_heat_rate < 0
+  std::size_t heat_rate_not_held_out_of_reach = 0;
+  std::size_t target_out_of_reach = 0;  // lift_up_range_margin_m < 0
+  // A miss is a miss_distance_m above this.
+  double miss_threshold_m = 10e3;
+  std::size_t missed = 0;
+  std::size_t missed_out_of_reach = 0;
+};
+
 struct Report {
   ReportOptions options;
   // Store identity, copied from the store.
@@ -161,6 +179,8 @@ struct Report {
   // name.
   std::vector<Correlation> correlations;
   std::optional<Footprint> footprint;
+  // Absent for stores without the lift-up columns (written before them).
+  std::optional<Attainability> attainability;
 
   const MetricSummary* metric(const std::string& name) const;
   const ConstraintResult* constraint(const std::string& name) const;

@@ -311,3 +311,60 @@ TEST(Report, EmptyStoreGivesAReportWithoutNumbers) {
 
 }  // namespace
 }  // namespace corridor::reports
+
+namespace corridor::reports {
+namespace {
+
+// Six trials with hand-set margins, misses and lift-up bounds; the counts
+// follow by inspection. The fixture store has no lift-up columns (it mimics
+// stores written before them), so its report has no attainability block.
+TEST(Report, AttainabilityCountsTrialsOutOfReach) {
+  ScratchDir dir;
+  {
+    h5::File f = h5::File::Create(dir / "reach.h5");
+    for (const char* a : {"corridor_version", "created_utc", "config_yaml"}) f.SetAttribute(a, "x");
+    f.SetAttribute("seed", std::int64_t{1});
+    f.SetAttribute("trials_planned", std::int64_t{6});
+    f.WriteDataset<std::int64_t>("/trials/trial_index",
+                                 std::vector<std::int64_t>{0, 1, 2, 3, 4, 5});
+    // Trial 5 failed: it is left out of every count.
+    f.WriteDataset<std::int32_t>("/trials/status", std::vector<std::int32_t>{0, 0, 0, 0, 0, 1});
+    f.WriteDataset<std::string>("/trials/failure_reason",
+                                std::vector<std::string>{"", "", "", "", "", "integrator"});
+    f.WriteDataset<double>("/trials/margin_heat_rate",
+                           std::vector<double>{0.01, -0.02, -0.05, 0.003, -0.01, -0.5});
+    f.WriteDataset<double>("/trials/margin_dynamic_pressure", std::vector<double>(6, 0.1));
+    f.WriteDataset<double>("/trials/margin_normal_load", std::vector<double>(6, 0.1));
+    f.WriteDataset<double>("/trials/miss_distance_m",
+                           std::vector<double>{500.0, 2e3, 300e3, 15e3, 8e3, 900e3});
+    f.WriteDataset<double>("/trials/lift_up_margin_heat_rate",
+                           std::vector<double>{0.004, 0.001, -0.03, 0.004, -0.002, -0.04});
+    f.WriteDataset<double>("/trials/lift_up_range_margin_m",
+                           std::vector<double>{300e3, 250e3, -200e3, 50e3, std::nan(""), -1e3});
+    f.Close();
+  }
+  const Report r = build_report(read_store(dir / "reach.h5"));
+  ASSERT_TRUE(r.attainability.has_value());
+  const Attainability& a = *r.attainability;
+  EXPECT_EQ(a.trials, 4u);  // trial 4 has no range value, trial 5 failed
+  EXPECT_EQ(a.heat_rate_out_of_reach, 1u);
+  EXPECT_EQ(a.target_out_of_reach, 1u);
+  EXPECT_EQ(a.heat_rate_not_held, 2u);  // trials 1 and 2
+  EXPECT_EQ(a.heat_rate_not_held_out_of_reach, 1u);
+  EXPECT_EQ(a.missed, 2u);  // trials 2 and 3
+  EXPECT_EQ(a.missed_out_of_reach, 1u);
+  const nlohmann::json j = report_json(r);
+  EXPECT_EQ(j["attainability"]["missed_out_of_reach"], 1);
+
+  ScratchDir old;
+  FixtureOptions tables_only;
+  tables_only.cycles = false;
+  tables_only.trajectories = false;
+  WriteFixtureStore(old / "c.h5", tables_only);
+  const Report without = build_report(read_store(old / "c.h5"));
+  EXPECT_FALSE(without.attainability.has_value());
+  EXPECT_TRUE(report_json(without)["attainability"].is_null());
+}
+
+}  // namespace
+}  // namespace corridor::reports
