@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-bash scripts/build.sh
+# With MPI, so that the two-rank campaign test runs instead of skipping.
+bash scripts/build.sh -DCORRIDOR_WITH_MPI=ON
 ctest --test-dir "${CORRIDOR_BUILD_DIR:-build}" --output-on-failure -j "${CORRIDOR_JOBS:-2}" \
   --timeout 900
