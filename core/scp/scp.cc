@@ -723,6 +723,26 @@ NodeTrajectory PropagateGuess(const models::EntryModel& model, const ScpProblem&
   return guess;
 }
 
+// The cosine between the full step z - ref and the previous one, both in
+// units of the tolerance (0 when there is no previous step); `previous`
+// becomes this step.
+double StepCosine(const Iterate& z, const Iterate& ref, const Vector7& tolerance,
+                  std::vector<Vector7>* previous) {
+  double dot = 0.0, norm_now = 0.0, norm_before = 0.0;
+  const bool have_previous = previous->size() == z.x.size();
+  previous->resize(z.x.size());
+  for (std::size_t i = 0; i < z.x.size(); ++i) {
+    const Vector7 step = (z.x[i] - ref.x[i]).cwiseQuotient(tolerance);
+    if (have_previous) {
+      dot += step.dot((*previous)[i]);
+      norm_now += step.squaredNorm();
+      norm_before += (*previous)[i].squaredNorm();
+    }
+    (*previous)[i] = step;
+  }
+  return norm_now > 0.0 && norm_before > 0.0 ? dot / std::sqrt(norm_now * norm_before) : 0.0;
+}
+
 }  // namespace
 
 NodeTrajectory InitialGuess(const models::EntryModel& model, const ScpProblem& problem,
@@ -867,27 +887,11 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
     rec.max_change = ToSiPerState(change, s);
     const bool small = k > 1 && tr.terminal_exact() && (change.array() <= tolerance.array()).all();
     const double normalized_change = (change.array() / tolerance.array()).maxCoeff();
-    // The cosine between this full step z - ref and the previous one, both in
-    // units of the tolerance (0 when there is no previous step).
-    double step_cosine = 0.0;
-    {
-      double dot = 0.0, norm_now = 0.0, norm_before = 0.0;
-      const bool have_previous = previous_step.size() == z.x.size();
-      previous_step.resize(z.x.size());
-      for (std::size_t i = 0; i < z.x.size(); ++i) {
-        const Vector7 step = (z.x[i] - ref.x[i]).cwiseQuotient(tolerance);
-        if (have_previous) {
-          dot += step.dot(previous_step[i]);
-          norm_now += step.squaredNorm();
-          norm_before += previous_step[i].squaredNorm();
-        }
-        previous_step[i] = step;
-      }
-      if (norm_now > 0.0 && norm_before > 0.0)
-        step_cosine = dot / std::sqrt(norm_now * norm_before);
-    }
-    const bool accelerate = settings.algorithm == Algorithm::kBasic &&
-                            settings.StepAcceleration() && tr.terminal_exact() && !small;
+    const bool acceleration_on =
+        settings.algorithm == Algorithm::kBasic && settings.StepAcceleration();
+    const double step_cosine =
+        acceleration_on ? StepCosine(z, ref, tolerance, &previous_step) : 0.0;
+    const bool accelerate = acceleration_on && tr.terminal_exact() && !small;
     if (tr.terminal_exact()) {
       const double w0 = settings.proximal_weight;
       const bool shrank = normalized_change <= settings.proximal_decay * previous_change;
