@@ -272,9 +272,9 @@ std::optional<TrialRecord> ReadStoredTrial(const std::string& path, std::int64_t
     const std::string dataset = std::string("/trials/") + c.name;
     if (!file.IsDataset(dataset)) {
       throw InputError(path, 0, dataset,
-                       "expected this column, which stores written by Corridor before the "
-                       "lift-up bounds lack; run the campaign again with this version to rerun "
-                       "its trials");
+                       "expected this column of the store schema (stores written by Corridor "
+                       "before the lift-up bounds lack the lift_up_* columns; run such a "
+                       "campaign again with this version to rerun its trials)");
     }
     r.values.push_back(file.OpenDataset(dataset).ReadRows<double>(row, 1).at(0));
   }

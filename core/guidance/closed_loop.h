@@ -35,7 +35,7 @@ struct ClosedLoopSettings {
   // 200 Table 6.1 trials (same draws) it held dynamic pressure and normal
   // load more often (margins up significantly, terminal flight-path and
   // heading errors near zero) but reached the target less often (76 against
-  // 85 within 10 km), so it is off by default; see README ("Guidance").
+  // 85 within 10 km), so it is off by default; see README ("Guidance details").
   // Online guidance always linearizes about its fresh reference.
   bool linearize_about_plan = false;
   // The per-cycle reference SOCP of online guidance (its objective, trust

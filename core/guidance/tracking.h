@@ -33,7 +33,7 @@ struct TrackingSettings {
   // optimizer's dimensionless units and R on the bank rate in rad/s, 500
   // reaches the target within about a kilometre under offline tracking of the
   // Table 6.1 case 1 dispersions (50: 0.8 km as well, but with less margin on
-  // the terminal altitude); see README, "Guidance".
+  // the terminal altitude); see README, "Guidance details".
   double terminal_weight = 500.0;
   // Q on the six flight states (altitude, longitude, latitude, speed,
   // flight-path and heading angle), all dimensionless.
