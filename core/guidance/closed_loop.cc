@@ -28,7 +28,7 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
   node.ExpectOnly({"mode", "cycles", "intervals_per_cycle", "terminal_weight", "state_weight",
                    "bank_state_weight", "control_weight", "error_tolerance", "bank_error_max_deg",
                    "path_slack_weight", "export_directory", "objective", "bank_deg",
-                   "linearize_about_plan"});
+                   "linearize_about_plan", "keep_reference_bank_sign", "path_margin"});
   ClosedLoopSettings s;
   s.reference = base;
   s.cycles = static_cast<int>(node.GetIntIn("cycles", 1, 1000, s.cycles));
@@ -47,6 +47,9 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
       node.GetDoubleIn("path_slack_weight", 1e-6, 1e12, s.tracking.path_slack_weight);
   s.tracking.export_directory = node.GetString("export_directory", "");
   s.linearize_about_plan = node.GetBool("linearize_about_plan", s.linearize_about_plan);
+  s.tracking.path_margin = node.GetDoubleIn("path_margin", 0.0, 0.5, s.tracking.path_margin);
+  s.tracking.keep_reference_bank_sign =
+      node.GetBool("keep_reference_bank_sign", s.tracking.keep_reference_bank_sign);
   if (node.Has("error_tolerance")) {
     const ConfigNode e = node.Child("error_tolerance");
     e.ExpectOnly({"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s", "flight_path_deg",

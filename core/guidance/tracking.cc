@@ -25,6 +25,8 @@ void TrackingSettings::Validate() const {
   }
   if (!(bank_error_max_deg > 0.0))
     throw ApiError("TrackingSettings: bank_error_max_deg must be positive");
+  if (!(path_margin >= 0.0 && path_margin < 1.0))
+    throw ApiError("TrackingSettings: path_margin must be in [0, 1)");
   if (!(path_slack_weight > 0.0))
     throw ApiError("TrackingSettings: path_slack_weight must be positive");
   solver.Validate();
@@ -121,7 +123,9 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
     h.push_back(rhs);
     ++grow;
   };
-  const double lim[3] = {limits.heat_rate_W_m2, limits.dynamic_pressure_Pa, limits.normal_load_g};
+  const double lim[3] = {limits.heat_rate_W_m2 * (1.0 - settings.path_margin),
+                         limits.dynamic_pressure_Pa * (1.0 - settings.path_margin),
+                         limits.normal_load_g * (1.0 - settings.path_margin)};
   const double sigma_max = limits.bank_max_deg * kDegToRad;
   const double rate_max = limits.bank_rate_max_deg_s * kDegToRad * s.time_s();
   for (int i = 0; i < nodes; ++i) {
@@ -142,6 +146,15 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
     le({{DX(i, models::kSigma), -1.0}}, bank_error_max + off[k][models::kSigma]);
     le({{DX(i, models::kSigma), 1.0}}, sigma_max - lin.x[k][models::kSigma]);
     le({{DX(i, models::kSigma), -1.0}}, sigma_max + lin.x[k][models::kSigma]);
+    // The bank stays on the reference's side of zero (see TrackingSettings);
+    // the first node is the measured state and is left free.
+    if (settings.keep_reference_bank_sign && i > 0) {
+      if (ref.x[k][models::kSigma] >= 0.0) {
+        le({{DX(i, models::kSigma), -1.0}}, lin.x[k][models::kSigma]);
+      } else {
+        le({{DX(i, models::kSigma), 1.0}}, -lin.x[k][models::kSigma]);
+      }
+    }
     le({{DU(i), 1.0}}, rate_max - lin.u[k]);
     le({{DU(i), -1.0}}, rate_max + lin.u[k]);
   }

@@ -8,15 +8,17 @@
 // are discretized by the trapezoidal rule, including the reference's own
 // trapezoidal defect so that the linear model reproduces the nonlinear one
 // along the reference. The QCQP
-//   minimize   dx_M' P dx_M + sum_i w_i dt (dx_i' Q dx_i + R du_i^2)
+//   minimize   dx_M' P dx_M + sum_i w_i dt (dx_i' Q dx_i + R du_i^2) + W sum_i s_i
 // (Q diagonal: state_weight on the six flight states, bank_state_weight on
 // the bank)
 // (states dimensionless, dt in the dimensionless time unit, the bank-rate
 // error du in rad/s)
 //   subject to dx_0 = x(t_k) - x_r(t_k), the error dynamics,
-//              linearized path constraints p(x_r) + grad p . dx <= p_max,
+//              linearized path constraints
+//                p(x_r) + grad p . dx <= (1 - margin) p_max (1 + s_i), s_i >= 0,
 //              |sigma_r + dsigma| <= sigma_max, |u_r + du| <= u_max,
 //              |dsigma| <= the bank-error bound,
+//              sign(sigma_r + dsigma) = sign(sigma_r) (optional, default on),
 //              ||dx_i ./ epsilon|| <= 1 (the state-error tolerance),
 // is solved as an SOCP through Corridor's solver (rotated-cone epigraphs of
 // the quadratic terms). Its bank history is applied on [t_k, t_k+1].
@@ -57,6 +59,27 @@ struct TrackingSettings {
   // feasible when a dispersion makes a limit unattainable and then minimizes
   // the excess instead of failing.
   double path_slack_weight = 1e3;
+  // The linearized path constraints hold the limits scaled by
+  // (1 - path_margin). Guidance predicts heat rate, dynamic pressure and load
+  // with the nominal density and aerodynamics, and applies each plan open loop
+  // for a whole cycle (80 s by default); 0.05 matches the Table 6.1 envelope
+  // of +-5 % on density, CL and CD (q and n scale with density directly). On
+  // 100 offline Table 6.1 trials (same draws) it raised the share that held
+  // q from 65 % to 88 % and, of the trials whose heat-rate limit was
+  // attainable at all, the share that held it from 69 % to 93 %, with the
+  // miss distances unchanged; see README, "Guidance details".
+  double path_margin = 0.05;
+  // Keep the commanded bank on the reference's side of zero (not at the
+  // fixed first node). The vertical lift goes with cos(sigma), which the
+  // linearization replaces by its tangent at the reference bank; across zero
+  // that tangent predicts a gain of vertical lift where the vehicle loses it
+  // (from -10 deg to +10 deg the model expects 6 % of the lift upward, the
+  // flight gets none), and a lift-deficient vehicle then sinks while the law
+  // keeps "climbing". With the sign held, full lift up is the extreme the law
+  // can command and its prediction keeps the right sign. The bank reversals
+  // stay those of the reference. Table 6.1 case 2 under offline tracking:
+  // 192 km miss without, 51 km with; see README, "Guidance details".
+  bool keep_reference_bank_sign = true;
   socp::Settings solver;
   // When set, every tracking problem that does not end "optimal" is written
   // there as CBF (tracking_t<time>.cbf) so that it can be replayed with

@@ -117,11 +117,30 @@ TEST_F(ClosedLoop, OfflineTrackingHoldsLimitsAndReachesTargetUnderCase1) {
   EXPECT_GE(o.report.margin_heat_rate, 0.0);
   EXPECT_GE(o.report.margin_dynamic_pressure, 0.0);
   EXPECT_GE(o.report.margin_normal_load, 0.0);
-  // About 0.5 km with the bank entry of Q at 0.01 (13 km with Q = I).
+  // About 1.5 km with the bank entry of Q at 0.01 (13 km with Q = I).
   ExpectReachesTarget(o, mission_->target, 3e3);
   EXPECT_NEAR(o.report.flight.final_state.altitude_m, mission_->target.altitude_m, 500.0);
   EXPECT_LT(o.report.miss_distance_m, 0.25 * open.report.miss_distance_m);
   EXPECT_EQ(o.cycles.size(), 20u);
+}
+
+// Case 2 under offline tracking does not reach the target (README, "Known
+// limitations"): the lift-deficient vehicle flies full lift up for most of
+// the flight and still falls behind the fixed-time reference. These bounds
+// pin what it does reach: about 50 km (192 km before the bank-sign
+// constraint), normal load held, dynamic pressure within about 1 %, the heat
+// rate at the full-lift-up bound.
+TEST_F(ClosedLoop, OfflineTrackingUnderCase2StaysNearTheAttainableBounds) {
+  const TrialSetup setup = Setup("case2");
+  const TrialOutcome open = FlyReferenceOpenLoop(setup);
+  const TrialOutcome o = FlyClosed(false, setup);
+  EXPECT_EQ(o.status, TrialStatus::kOk) << o.failure_reason;
+  EXPECT_EQ(o.report.flight.termination, plant::Termination::kFinalTime);
+  EXPECT_LT(o.report.miss_distance_m, 80e3);
+  EXPECT_LT(o.report.miss_distance_m, 0.5 * open.report.miss_distance_m);
+  EXPECT_GE(o.report.margin_normal_load, 0.0);
+  EXPECT_GE(o.report.margin_dynamic_pressure, -0.03);
+  EXPECT_GE(o.report.margin_heat_rate, FullLiftUpHeatMargin(setup) - 0.01);
 }
 
 TEST_F(ClosedLoop, OfflineTrackingLinearizedAboutThePlanUnderCase1) {
@@ -202,6 +221,27 @@ TEST(ClosedLoopSettingsParsing, WeightsAndErrors) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bank_state_weight"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("g.yaml:2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ClosedLoopSettingsParsing, PathMarginAndBankSign) {
+  const scp::ScpSettings base;
+  EXPECT_DOUBLE_EQ(ClosedLoopSettings{}.tracking.path_margin, 0.05);
+  EXPECT_TRUE(ClosedLoopSettings{}.tracking.keep_reference_bank_sign);
+  const ConfigNode ok = ConfigNode::LoadString(
+      "guidance:\n  path_margin: 0\n  keep_reference_bank_sign: false\n", "g.yaml");
+  const ClosedLoopSettings s = ParseClosedLoopSettings(ok.Child("guidance"), base);
+  EXPECT_DOUBLE_EQ(s.tracking.path_margin, 0.0);
+  EXPECT_FALSE(s.tracking.keep_reference_bank_sign);
+  for (const char* text : {"guidance:\n  path_margin: 0.6\n", "guidance:\n  path_margin: -0.1\n",
+                           "guidance:\n  keep_reference_bank_sign: 3\n"}) {
+    const ConfigNode bad = ConfigNode::LoadString(text, "g.yaml");
+    try {
+      ParseClosedLoopSettings(bad.Child("guidance"), base);
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("g.yaml:2"), std::string::npos) << e.what();
+    }
   }
 }
 
