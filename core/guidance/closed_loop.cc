@@ -20,6 +20,8 @@ void ClosedLoopSettings::Validate() const {
   if (intervals_per_cycle < 1 || intervals_per_cycle > 1000) {
     throw ApiError("ClosedLoopSettings: intervals_per_cycle must be in [1, 1000]");
   }
+  if (!(reference_elastic_weight >= 0.0))
+    throw ApiError("ClosedLoopSettings: reference_elastic_weight must be >= 0");
   tracking.Validate();
   reference.Validate();
 }
@@ -28,7 +30,8 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
   node.ExpectOnly({"mode", "cycles", "intervals_per_cycle", "terminal_weight", "state_weight",
                    "bank_state_weight", "control_weight", "error_tolerance", "bank_error_max_deg",
                    "path_slack_weight", "export_directory", "objective", "bank_deg",
-                   "linearize_about_plan", "keep_reference_bank_sign", "path_margin"});
+                   "linearize_about_plan", "keep_reference_bank_sign", "path_margin",
+                   "reference_elastic_weight"});
   ClosedLoopSettings s;
   s.reference = base;
   s.cycles = static_cast<int>(node.GetIntIn("cycles", 1, 1000, s.cycles));
@@ -47,7 +50,16 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
       node.GetDoubleIn("path_slack_weight", 1e-6, 1e12, s.tracking.path_slack_weight);
   s.tracking.export_directory = node.GetString("export_directory", "");
   s.linearize_about_plan = node.GetBool("linearize_about_plan", s.linearize_about_plan);
-  s.tracking.path_margin = node.GetDoubleIn("path_margin", 0.0, 0.5, s.tracking.path_margin);
+  s.reference_elastic_weight =
+      node.GetDoubleIn("reference_elastic_weight", 0.0, 1e9, s.reference_elastic_weight);
+  if (node.Has("path_margin")) {
+    const ConfigNode pm = node.Child("path_margin");
+    pm.ExpectOnly({"heat_rate", "dynamic_pressure", "normal_load"});
+    auto& m = s.tracking.path_margin;
+    m.heat_rate = pm.GetDoubleIn("heat_rate", 0.0, 0.5, m.heat_rate);
+    m.dynamic_pressure = pm.GetDoubleIn("dynamic_pressure", 0.0, 0.5, m.dynamic_pressure);
+    m.normal_load = pm.GetDoubleIn("normal_load", 0.0, 0.5, m.normal_load);
+  }
   s.tracking.keep_reference_bank_sign =
       node.GetBool("keep_reference_bank_sign", s.tracking.keep_reference_bank_sign);
   if (node.Has("error_tolerance")) {
@@ -158,11 +170,33 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
         problem.limits = mission_.limits;
         scp::NodeTrajectory guess = Resample(reference, tk, tf, intervals);
         guess.x.front() = x_nav;
-        const scp::ScpResult r = scp::Optimize(model, problem, rs, &guess);
+        scp::ScpResult r = scp::Optimize(model, problem, rs, &guess);
         ++out.solver_calls;
         rec.reference_solve_s = r.solver_time_s;
         rec.reference_iterations = r.history.empty() ? 0 : r.history.front().solver_iterations;
         rec.reference_status = r.history.empty() ? "none" : r.history.front().solver_status;
+        // An infeasible exact problem (the target or a limit is out of the
+        // linearization's reach from the current state, typically in the
+        // last cycles) is retried elastic: the best reference toward the
+        // target within the limits, recorded as "elastic_<status>".
+        if (r.status == scp::ScpStatus::kSolverFailure &&
+            settings_.reference_elastic_weight > 0.0) {
+          problem.elastic_weight = settings_.reference_elastic_weight;
+          const scp::ScpResult elastic = scp::Optimize(model, problem, rs, &guess);
+          ++out.solver_calls;
+          rec.reference_solve_s += elastic.solver_time_s;
+          rec.reference_iterations +=
+              elastic.history.empty() ? 0 : elastic.history.front().solver_iterations;
+          rec.reference_status =
+              "elastic_" + (elastic.history.empty() ? std::string("none")
+                                                    : elastic.history.front().solver_status);
+          r.solver_time_s += elastic.solver_time_s;
+          if (elastic.status != scp::ScpStatus::kSolverFailure) {
+            const double spent = r.solver_time_s;
+            r = elastic;
+            r.solver_time_s = spent;
+          }
+        }
         out.solver_time_total_s += r.solver_time_s;
         out.solver_time_max_s = std::max(out.solver_time_max_s, r.solver_time_s);
         if (r.status != scp::ScpStatus::kSolverFailure && r.trajectory.size() == guess.size()) {

@@ -38,6 +38,13 @@ struct ClosedLoopSettings {
   // 85 within 10 km), so it is off by default; see README ("Guidance details").
   // Online guidance always linearizes about its fresh reference.
   bool linearize_about_plan = false;
+  // Online guidance: when a cycle's reference SOCP is infeasible with the
+  // exact terminal conditions and hard path limits, it is solved once more
+  // elastic with this weight (scp::ScpProblem::elastic_weight): the terminal
+  // errors and path excesses become penalized variables, so the cycle gets
+  // the nearest reference the nominal model can fly instead of falling back
+  // to the previous one. 0 disables the retry (the cycle then falls back).
+  double reference_elastic_weight = 1.0;
   // The per-cycle reference SOCP of online guidance (its objective, trust
   // region and solver settings; the grid and iteration count are set per cycle).
   scp::ScpSettings reference;

@@ -25,8 +25,11 @@ void TrackingSettings::Validate() const {
   }
   if (!(bank_error_max_deg > 0.0))
     throw ApiError("TrackingSettings: bank_error_max_deg must be positive");
-  if (!(path_margin >= 0.0 && path_margin < 1.0))
-    throw ApiError("TrackingSettings: path_margin must be in [0, 1)");
+  for (double margin :
+       {path_margin.heat_rate, path_margin.dynamic_pressure, path_margin.normal_load}) {
+    if (!(margin >= 0.0 && margin < 1.0))
+      throw ApiError("TrackingSettings: path_margin entries must be in [0, 1)");
+  }
   if (!(path_slack_weight > 0.0))
     throw ApiError("TrackingSettings: path_slack_weight must be positive");
   solver.Validate();
@@ -123,9 +126,9 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
     h.push_back(rhs);
     ++grow;
   };
-  const double lim[3] = {limits.heat_rate_W_m2 * (1.0 - settings.path_margin),
-                         limits.dynamic_pressure_Pa * (1.0 - settings.path_margin),
-                         limits.normal_load_g * (1.0 - settings.path_margin)};
+  const double lim[3] = {limits.heat_rate_W_m2 * (1.0 - settings.path_margin.heat_rate),
+                         limits.dynamic_pressure_Pa * (1.0 - settings.path_margin.dynamic_pressure),
+                         limits.normal_load_g * (1.0 - settings.path_margin.normal_load)};
   const double sigma_max = limits.bank_max_deg * kDegToRad;
   const double rate_max = limits.bank_rate_max_deg_s * kDegToRad * s.time_s();
   for (int i = 0; i < nodes; ++i) {

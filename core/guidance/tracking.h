@@ -15,7 +15,7 @@
 // error du in rad/s)
 //   subject to dx_0 = x(t_k) - x_r(t_k), the error dynamics,
 //              linearized path constraints
-//                p(x_r) + grad p . dx <= (1 - margin) p_max (1 + s_i), s_i >= 0,
+//                p(x_r) + grad p . dx <= (1 - margin_p) p_max (1 + s_i), s_i >= 0,
 //              |sigma_r + dsigma| <= sigma_max, |u_r + du| <= u_max,
 //              |dsigma| <= the bank-error bound,
 //              sign(sigma_r + dsigma) = sign(sigma_r) (optional, default on),
@@ -59,16 +59,24 @@ struct TrackingSettings {
   // feasible when a dispersion makes a limit unattainable and then minimizes
   // the excess instead of failing.
   double path_slack_weight = 1e3;
-  // The linearized path constraints hold the limits scaled by
-  // (1 - path_margin). Guidance predicts heat rate, dynamic pressure and load
-  // with the nominal density and aerodynamics, and applies each plan open loop
-  // for a whole cycle (80 s by default); 0.05 matches the Table 6.1 envelope
-  // of +-5 % on density, CL and CD (q and n scale with density directly). On
-  // 100 offline Table 6.1 trials (same draws) it raised the share that held
-  // q from 65 % to 88 % and, of the trials whose heat-rate limit was
-  // attainable at all, the share that held it from 69 % to 93 %, with the
-  // miss distances unchanged; see README, "Guidance details".
-  double path_margin = 0.05;
+  // The linearized path constraints hold each limit scaled by (1 - margin).
+  // Guidance predicts heat rate, dynamic pressure and load with the nominal
+  // density and aerodynamics, and applies each plan open loop for a whole
+  // cycle (80 s by default). The defaults match the Table 6.1 envelope of
+  // +-5 % on density, CL and CD: q and n scale with the density (and the
+  // coefficients) directly, the heat rate with its square root. On 100
+  // offline Table 6.1 trials (same draws) a 5 % margin on all three raised
+  // the share that held q from 65 % to 88 % and, of the trials whose
+  // heat-rate limit was attainable at all, the share that held it from 69 %
+  // to 93 %, with the miss distances unchanged; 2.5 % on the heat rate keeps
+  // that and cuts the first cycle's numerical failures (the 5 %-tightened
+  // first heat pulse is out of reach, so its slack is large); see README,
+  // "Guidance details".
+  struct PathMargin {
+    double heat_rate = 0.025;
+    double dynamic_pressure = 0.05;
+    double normal_load = 0.05;
+  } path_margin;
   // Keep the commanded bank on the reference's side of zero (not at the
   // fixed first node). The vertical lift goes with cos(sigma), which the
   // linearization replaces by its tangent at the reference bank; across zero

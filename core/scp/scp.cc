@@ -30,6 +30,10 @@ double Seconds(Clock::time_point since) {
 // so that the objective is O(1) like the dimensionless speed objectives.
 constexpr double kHeatObjectiveScale = 1e-3;
 
+// The states with a terminal condition, in the order of mission::Target.
+constexpr int kTerminalStates[5] = {models::kR, models::kTheta, models::kPhi, models::kGamma,
+                                    models::kPsi};
+
 // User-unit vector (m, deg, ..., m/s, ...) to dimensionless per-state values.
 Vector7 ToScaledPerState(const StateVectorSi& si, const models::Scaling& s) {
   Vector7 v;
@@ -82,7 +86,10 @@ class Transcription {
     if (settings.algorithm == Algorithm::kTrustRegion) extras_ = 8 * nodes_ + 1;
     proximal_ = settings.algorithm == Algorithm::kBasic && settings.proximal_weight > 0.0;
     // + t_u (the epigraph of ||u||_2), + p_i (proximal epigraphs) when used.
-    num_vars_ = base_ + extras_ + 1 + (proximal_ ? nodes_ : 0);
+    elastic_ = problem.elastic_weight > 0.0;
+    elastic_base_ = base_ + extras_ + 1 + (proximal_ ? nodes_ : 0);
+    // + e_j (5 terminal elastics) and s_i (path elastics) in elastic mode.
+    num_vars_ = elastic_base_ + (elastic_ ? 5 + nodes_ : 0);
     target_[0] = s_.RadiusFromAltitude(problem.target.altitude_m);
     target_[1] = problem.target.longitude_deg * kDegToRad;
     target_[2] = problem.target.latitude_deg * kDegToRad;
@@ -111,6 +118,8 @@ class Transcription {
   int TETA() const { return base_ + 8 * nodes_; }
   int TU() const { return base_ + extras_; }
   int P(int i) const { return base_ + extras_ + 1 + i; }
+  int E(int t) const { return elastic_base_ + t; }
+  int SP(int i) const { return elastic_base_ + 5 + i; }
 
   // The subproblem linearized about `ref`, with trust region `delta`
   // (dimensionless, per state) for the basic and trust-region algorithms.
@@ -128,20 +137,20 @@ class Transcription {
       b.push_back(problem_.initial_state[j]);
       ++arow;
     }
-    const int terminal_states[5] = {models::kR, models::kTheta, models::kPhi, models::kGamma,
-                                    models::kPsi};
     // While the reference is farther from a terminal condition than its reach
     // (0.3 of the trust region, times the reach scale), the condition is moved
     // to the edge of that reach (terminal continuation), so the subproblem
     // stays feasible; once within reach the exact condition applies.
     terminal_exact_ = true;
     for (int t = 0; t < 5; ++t) {
-      const int j = terminal_states[t];
+      const int j = kTerminalStates[t];
       const double reach = 0.3 * terminal_reach_scale_ *
                            (settings_.algorithm == Algorithm::kLineSearch ? reach_[j] : delta[j]);
       const double from = ref.x.back()[j];
       const double goal = std::clamp(target_[t], from - reach, from + reach);
       if (goal != target_[t]) terminal_exact_ = false;
+      terminal_goal_[t] = goal;
+      if (elastic_) continue;  // |x_N,j - goal| <= e_t below, with the orthant rows
       eq(X(n_, j), 1.0);
       b.push_back(goal);
       ++arow;
@@ -208,9 +217,14 @@ class Transcription {
       for (int c = 0; c < 3; ++c) {
         const double gr = (*grads[c])[models::kR] / limits_[c];
         const double gv = (*grads[c])[models::kV] / limits_[c];
-        le({{X(i, models::kR), gr}, {X(i, models::kV), gv}},
-           1.0 - values[c] / limits_[c] + gr * xk[models::kR] + gv * xk[models::kV]);
+        const double rhs = 1.0 - values[c] / limits_[c] + gr * xk[models::kR] + gv * xk[models::kV];
+        if (elastic_) {
+          le({{X(i, models::kR), gr}, {X(i, models::kV), gv}, {SP(i), -1.0}}, rhs);
+        } else {
+          le({{X(i, models::kR), gr}, {X(i, models::kV), gv}}, rhs);
+        }
       }
+      if (elastic_) le({{SP(i), -1.0}}, 0.0);
       le({{X(i, models::kSigma), 1.0}}, sigma_max);
       le({{X(i, models::kSigma), -1.0}}, sigma_max);
       le({{U(i), 1.0}}, rate_max);
@@ -235,6 +249,15 @@ class Transcription {
       for (int i = 0; i < n_; ++i) {
         le({{U(i + 1), 1.0}, {U(i), -1.0}}, accel * dt_);
         le({{U(i + 1), -1.0}, {U(i), 1.0}}, accel * dt_);
+      }
+    }
+    if (elastic_) {
+      // e_t in units of the convergence tolerance: |x_N,j - goal| <= tol_j e_t.
+      const Vector7 tol = ToScaledPerState(settings_.Tolerance(), s_);
+      for (int t = 0; t < 5; ++t) {
+        const int j = kTerminalStates[t];
+        le({{X(n_, j), 1.0}, {E(t), -tol[j]}}, terminal_goal_[t]);
+        le({{X(n_, j), -1.0}, {E(t), -tol[j]}}, -terminal_goal_[t]);
       }
     }
     const int orthant = grow;
@@ -310,6 +333,10 @@ class Transcription {
         }
         break;
       }
+    }
+    if (elastic_) {
+      for (int t = 0; t < 5; ++t) prob.c[E(t)] = problem_.elastic_weight;
+      for (int i = 0; i < nodes_; ++i) prob.c[SP(i)] = 1e3 * problem_.elastic_weight;
     }
     if (settings_.algorithm == Algorithm::kLineSearch) prob.c[TS()] = settings_.slack_weight;
     if (settings_.algorithm == Algorithm::kTrustRegion)
@@ -469,6 +496,9 @@ class Transcription {
   std::vector<Vector7> rhs_;
   std::vector<models::PathValues> path_;
   Vector7 reach_;
+  bool elastic_ = false;
+  int elastic_base_ = 0;
+  double terminal_goal_[5] = {};
   bool terminal_exact_ = true;
   bool proximal_ = false;
   double proximal_weight_ = 0.0;

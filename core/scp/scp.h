@@ -175,6 +175,19 @@ struct ScpProblem {
   double final_time_s = 1600.0;
   mission::Target target;
   mission::Limits limits;
+  // Elastic subproblems (0 = off, the default: the subproblem as printed).
+  // When positive, the five terminal conditions become |x_N,j - goal_j| <= e_j
+  // and the linearized path constraints p_i / p_max <= 1 + s_i, with e_j,
+  // s_i >= 0 added to the objective as elastic_weight (sum_j e_j / tol_j +
+  // 1000 sum_i s_i), tol the convergence tolerance (dimensionless). At weight
+  // 1, a terminal error of one tolerance costs as much as the whole
+  // dimensionless final speed, and 1 % over a limit as ten tolerances. Every
+  // subproblem is then feasible, and where the exact one is feasible in the
+  // same trust region the solutions agree (an exact penalty; tested). Online
+  // guidance uses it to retry a per-cycle reference SOCP that is infeasible
+  // from the current state. The bank and bank-rate limits and the trust
+  // region stay hard.
+  double elastic_weight = 0.0;
 };
 
 struct ScpResult {

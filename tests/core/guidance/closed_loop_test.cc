@@ -177,6 +177,12 @@ TEST_F(ClosedLoop, OnlineTrackingReachesTargetUnderCase1And2) {
       EXPECT_FALSE(c.reference_status.empty());
       EXPECT_GT(c.tracking_solve_s, 0.0);
     }
+    // The last cycle's exact reference is infeasible from the dispersed
+    // state (80 s cannot remove the remaining terminal error); the elastic
+    // retry gives it a reference instead of a fallback.
+    ASSERT_EQ(o.cycles.size(), 20u);
+    EXPECT_EQ(o.cycles.back().reference_status.rfind("elastic_", 0), 0u) << name;
+    EXPECT_FALSE(o.cycles.back().fallback) << name;
   }
 }
 
@@ -224,23 +230,34 @@ TEST(ClosedLoopSettingsParsing, WeightsAndErrors) {
   }
 }
 
-TEST(ClosedLoopSettingsParsing, PathMarginAndBankSign) {
+TEST(ClosedLoopSettingsParsing, PathMarginBankSignAndElasticReference) {
   const scp::ScpSettings base;
-  EXPECT_DOUBLE_EQ(ClosedLoopSettings{}.tracking.path_margin, 0.05);
-  EXPECT_TRUE(ClosedLoopSettings{}.tracking.keep_reference_bank_sign);
+  const ClosedLoopSettings d;
+  EXPECT_DOUBLE_EQ(d.tracking.path_margin.heat_rate, 0.025);
+  EXPECT_DOUBLE_EQ(d.tracking.path_margin.dynamic_pressure, 0.05);
+  EXPECT_DOUBLE_EQ(d.tracking.path_margin.normal_load, 0.05);
+  EXPECT_TRUE(d.tracking.keep_reference_bank_sign);
+  EXPECT_DOUBLE_EQ(d.reference_elastic_weight, 1.0);
   const ConfigNode ok = ConfigNode::LoadString(
-      "guidance:\n  path_margin: 0\n  keep_reference_bank_sign: false\n", "g.yaml");
+      "guidance:\n  path_margin: {dynamic_pressure: 0.1}\n  keep_reference_bank_sign: false\n"
+      "  reference_elastic_weight: 0\n",
+      "g.yaml");
   const ClosedLoopSettings s = ParseClosedLoopSettings(ok.Child("guidance"), base);
-  EXPECT_DOUBLE_EQ(s.tracking.path_margin, 0.0);
+  EXPECT_DOUBLE_EQ(s.tracking.path_margin.dynamic_pressure, 0.1);
+  EXPECT_DOUBLE_EQ(s.tracking.path_margin.heat_rate, 0.025);
   EXPECT_FALSE(s.tracking.keep_reference_bank_sign);
-  for (const char* text : {"guidance:\n  path_margin: 0.6\n", "guidance:\n  path_margin: -0.1\n",
-                           "guidance:\n  keep_reference_bank_sign: 3\n"}) {
+  EXPECT_DOUBLE_EQ(s.reference_elastic_weight, 0.0);
+  for (const char* text :
+       {"guidance:\n  path_margin: {heat_rate: 0.6}\n", "guidance:\n  path_margin: 0.05\n",
+        "guidance:\n  path_margin: {heat: 0.05}\n", "guidance:\n  keep_reference_bank_sign: 3\n",
+        "guidance:\n  reference_elastic_weight: -1\n"}) {
     const ConfigNode bad = ConfigNode::LoadString(text, "g.yaml");
     try {
       ParseClosedLoopSettings(bad.Child("guidance"), base);
       ADD_FAILURE() << text;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("g.yaml:2"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("guidance."), std::string::npos) << e.what();
     }
   }
 }

@@ -121,9 +121,9 @@ TEST_F(TrackingProblem, PathMarginTightensTheLinearizedLimits) {
   // a 5 % margin the plan's linearized dynamic pressure stays at or under
   // 95 % of the limit there; without it, it reaches above.
   TrackingSettings none;
-  none.path_margin = 0.0;
+  none.path_margin = {0.0, 0.0, 0.0};
   TrackingSettings five;
-  five.path_margin = 0.05;
+  five.path_margin = {0.0, 0.05, 0.0};
   const models::Vector7 x0 = grid_->x.front();
   const TrackingResult a = SolveTracking(*model_, *grid_, x0, mission_->limits, none);
   const TrackingResult b = SolveTracking(*model_, *grid_, x0, mission_->limits, five);

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
 
 #include "core/common/error.h"
@@ -207,6 +209,65 @@ TEST(Scp, ExportedSubproblemReplaysToTheSameObjective) {
   // The replayed optimum's final speed equals the one the optimizer used.
   std::filesystem::remove_all(s.export_directory);
   EXPECT_TRUE(std::isfinite(replay.objective));
+}
+
+TEST(Scp, ElasticSubproblemsKeepTheExactSolutionWhenItIsFeasible) {
+  // An exact penalty: with the weight far above the terminal and path
+  // multipliers, the elastic subproblem's solution is the exact one whenever
+  // the exact subproblem is feasible in the same trust region. Linearized
+  // about a converged trajectory (which meets the terminal conditions), one
+  // step of each must agree.
+  Fixture f;
+  ScpSettings s;
+  s.intervals = 100;
+  const ScpResult converged = Optimize(f.model, f.problem, s);
+  ASSERT_TRUE(converged.converged()) << converged.message;
+  s.max_iterations = 1;
+  const ScpResult exact = Optimize(f.model, f.problem, s, &converged.trajectory);
+  f.problem.elastic_weight = 1.0;
+  const ScpResult elastic = Optimize(f.model, f.problem, s, &converged.trajectory);
+  ASSERT_EQ(exact.history.size(), 1u);
+  ASSERT_EQ(elastic.history.size(), 1u);
+  EXPECT_DOUBLE_EQ(exact.history.front().trust_radius_scale, 1.0);
+  ASSERT_EQ(exact.trajectory.size(), elastic.trajectory.size());
+  models::Vector7 largest = models::Vector7::Zero();
+  for (std::size_t i = 0; i < exact.trajectory.size(); ++i) {
+    largest = largest.cwiseMax((exact.trajectory.x[i] - elastic.trajectory.x[i]).cwiseAbs());
+  }
+  // In metres and degrees: well inside the convergence tolerance.
+  const models::Scaling& sc = f.model.scaling();
+  EXPECT_LT(largest[models::kR] * sc.length_m(), 10.0);
+  EXPECT_LT(largest[models::kV] * sc.speed_m_s(), 0.1);
+  for (int j : {models::kTheta, models::kPhi, models::kGamma, models::kPsi}) {
+    EXPECT_LT(largest[j] * models::kRadToDeg, 5e-3) << "state " << j;
+  }
+  EXPECT_NEAR(elastic.objective_value, exact.objective_value, 0.05);
+}
+
+TEST(Scp, ElasticSubproblemIsSolvedWhereTheExactOneIsInfeasible) {
+  // Eighty seconds from the entry interface cannot reach the target.
+  Fixture f;
+  f.problem.final_time_s = 80.0;
+  ScpSettings s;
+  s.intervals = 20;
+  s.max_iterations = 1;
+  s.initial_guess_bank_deg = std::array<double, 2>{0.0, 0.0};
+  const ScpResult exact = Optimize(f.model, f.problem, s);
+  EXPECT_EQ(exact.status, ScpStatus::kSolverFailure);
+  ASSERT_FALSE(exact.history.empty());
+  EXPECT_EQ(exact.history.front().solver_status, "primal_infeasible");
+  f.problem.elastic_weight = 1.0;
+  const ScpResult elastic = Optimize(f.model, f.problem, s);
+  EXPECT_NE(elastic.status, ScpStatus::kSolverFailure) << elastic.message;
+  ASSERT_EQ(elastic.trajectory.size(), 21u);
+  EXPECT_LT((elastic.trajectory.x.front() - f.problem.initial_state).cwiseAbs().maxCoeff(), 1e-9);
+  // The bank limits stay hard.
+  for (std::size_t i = 0; i < elastic.trajectory.size(); ++i) {
+    EXPECT_LE(std::abs(elastic.trajectory.x[i][models::kSigma]) * models::kRadToDeg,
+              f.mission.limits.bank_max_deg + 1e-6);
+    EXPECT_LE(std::abs(elastic.trajectory.u[i]) * models::kRadToDeg / f.model.scaling().time_s(),
+              f.mission.limits.bank_rate_max_deg_s + 1e-6);
+  }
 }
 
 TEST(ScpSettings, ValidationAndParsing) {
