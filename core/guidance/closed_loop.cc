@@ -5,6 +5,7 @@
 #include <chrono>
 #include <exception>
 #include <optional>
+#include <utility>
 
 #include "core/common/error.h"
 #include "core/scp/verification.h"
@@ -170,11 +171,17 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
         problem.limits = mission_.limits;
         scp::NodeTrajectory guess = Resample(reference, tk, tf, intervals);
         guess.x.front() = x_nav;
+        // The single SCP iteration's solver iterations and status.
+        auto iterations_of = [](const scp::ScpResult& x) {
+          return x.history.empty() ? 0 : x.history.front().solver_iterations;
+        };
+        auto status_of = [](const scp::ScpResult& x) {
+          return x.history.empty() ? std::string("none") : x.history.front().solver_status;
+        };
         scp::ScpResult r = scp::Optimize(model, problem, rs, &guess);
         ++out.solver_calls;
-        rec.reference_solve_s = r.solver_time_s;
-        rec.reference_iterations = r.history.empty() ? 0 : r.history.front().solver_iterations;
-        rec.reference_status = r.history.empty() ? "none" : r.history.front().solver_status;
+        rec.reference_iterations = iterations_of(r);
+        rec.reference_status = status_of(r);
         // An infeasible exact problem (the target or a limit is out of the
         // linearization's reach from the current state, typically in the
         // last cycles) is retried elastic: the best reference toward the
@@ -182,21 +189,18 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
         if (r.status == scp::ScpStatus::kSolverFailure &&
             settings_.reference_elastic_weight > 0.0) {
           problem.elastic_weight = settings_.reference_elastic_weight;
-          const scp::ScpResult elastic = scp::Optimize(model, problem, rs, &guess);
+          scp::ScpResult elastic = scp::Optimize(model, problem, rs, &guess);
           ++out.solver_calls;
-          rec.reference_solve_s += elastic.solver_time_s;
-          rec.reference_iterations +=
-              elastic.history.empty() ? 0 : elastic.history.front().solver_iterations;
-          rec.reference_status =
-              "elastic_" + (elastic.history.empty() ? std::string("none")
-                                                    : elastic.history.front().solver_status);
-          r.solver_time_s += elastic.solver_time_s;
+          rec.reference_iterations += iterations_of(elastic);
+          rec.reference_status = "elastic_" + status_of(elastic);
+          elastic.solver_time_s += r.solver_time_s;  // both solves count
           if (elastic.status != scp::ScpStatus::kSolverFailure) {
-            const double spent = r.solver_time_s;
-            r = elastic;
-            r.solver_time_s = spent;
+            r = std::move(elastic);
+          } else {
+            r.solver_time_s = elastic.solver_time_s;
           }
         }
+        rec.reference_solve_s = r.solver_time_s;
         out.solver_time_total_s += r.solver_time_s;
         out.solver_time_max_s = std::max(out.solver_time_max_s, r.solver_time_s);
         if (r.status != scp::ScpStatus::kSolverFailure && r.trajectory.size() == guess.size()) {

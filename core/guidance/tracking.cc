@@ -131,6 +131,7 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
                          limits.normal_load_g * (1.0 - settings.path_margin.normal_load)};
   const double sigma_max = limits.bank_max_deg * kDegToRad;
   const double rate_max = limits.bank_rate_max_deg_s * kDegToRad * s.time_s();
+  const double bank_error_max = settings.bank_error_max_deg * kDegToRad;
   for (int i = 0; i < nodes; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const models::PathValues p = model.Path(lin.x[k]);
@@ -144,7 +145,6 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
          1.0 - values[c] / lim[c]);
     }
     le({{SL(i), -1.0}}, 0.0);
-    const double bank_error_max = settings.bank_error_max_deg * kDegToRad;
     le({{DX(i, models::kSigma), 1.0}}, bank_error_max - off[k][models::kSigma]);
     le({{DX(i, models::kSigma), -1.0}}, bank_error_max + off[k][models::kSigma]);
     le({{DX(i, models::kSigma), 1.0}}, sigma_max - lin.x[k][models::kSigma]);

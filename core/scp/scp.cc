@@ -102,6 +102,7 @@ class Transcription {
                                   ? settings.initial_trust_region
                                   : settings.trust_region,
                               s_);
+    tolerance_ = ToScaledPerState(settings.Tolerance(), s_);
   }
 
   int nodes() const { return nodes_; }
@@ -217,12 +218,9 @@ class Transcription {
       for (int c = 0; c < 3; ++c) {
         const double gr = (*grads[c])[models::kR] / limits_[c];
         const double gv = (*grads[c])[models::kV] / limits_[c];
-        const double rhs = 1.0 - values[c] / limits_[c] + gr * xk[models::kR] + gv * xk[models::kV];
-        if (elastic_) {
-          le({{X(i, models::kR), gr}, {X(i, models::kV), gv}, {SP(i), -1.0}}, rhs);
-        } else {
-          le({{X(i, models::kR), gr}, {X(i, models::kV), gv}}, rhs);
-        }
+        le({{X(i, models::kR), gr}, {X(i, models::kV), gv}},
+           1.0 - values[c] / limits_[c] + gr * xk[models::kR] + gv * xk[models::kV]);
+        if (elastic_) g.emplace_back(grow - 1, SP(i), -1.0);  // ... <= 1 + s_i
       }
       if (elastic_) le({{SP(i), -1.0}}, 0.0);
       le({{X(i, models::kSigma), 1.0}}, sigma_max);
@@ -253,11 +251,10 @@ class Transcription {
     }
     if (elastic_) {
       // e_t in units of the convergence tolerance: |x_N,j - goal| <= tol_j e_t.
-      const Vector7 tol = ToScaledPerState(settings_.Tolerance(), s_);
       for (int t = 0; t < 5; ++t) {
         const int j = kTerminalStates[t];
-        le({{X(n_, j), 1.0}, {E(t), -tol[j]}}, terminal_goal_[t]);
-        le({{X(n_, j), -1.0}, {E(t), -tol[j]}}, -terminal_goal_[t]);
+        le({{X(n_, j), 1.0}, {E(t), -tolerance_[j]}}, terminal_goal_[t]);
+        le({{X(n_, j), -1.0}, {E(t), -tolerance_[j]}}, -terminal_goal_[t]);
       }
     }
     const int orthant = grow;
@@ -496,6 +493,7 @@ class Transcription {
   std::vector<Vector7> rhs_;
   std::vector<models::PathValues> path_;
   Vector7 reach_;
+  Vector7 tolerance_;  // the convergence tolerance, dimensionless
   bool elastic_ = false;
   int elastic_base_ = 0;
   double terminal_goal_[5] = {};
