@@ -285,9 +285,7 @@ TEST(Report, EmptyStoreGivesAReportWithoutNumbers) {
   ScratchDir dir;
   {
     h5::File f = h5::File::Create(dir / "empty.h5");
-    for (const char* a : {"corridor_version", "created_utc", "config_yaml"}) f.SetAttribute(a, "x");
-    f.SetAttribute("seed", std::int64_t{1});
-    f.SetAttribute("trials_planned", std::int64_t{10});
+    testing::WriteMinimalStoreAttributes(f, 10);
     f.WriteDataset<std::int64_t>("/trials/trial_index", std::vector<std::int64_t>{});
     f.WriteDataset<std::int32_t>("/trials/status", std::vector<std::int32_t>{});
     f.WriteDataset<std::string>("/trials/failure_reason", std::vector<std::string>{});
@@ -322,9 +320,7 @@ TEST(Report, AttainabilityCountsTrialsOutOfReach) {
   ScratchDir dir;
   {
     h5::File f = h5::File::Create(dir / "reach.h5");
-    for (const char* a : {"corridor_version", "created_utc", "config_yaml"}) f.SetAttribute(a, "x");
-    f.SetAttribute("seed", std::int64_t{1});
-    f.SetAttribute("trials_planned", std::int64_t{6});
+    testing::WriteMinimalStoreAttributes(f, 6);
     f.WriteDataset<std::int64_t>("/trials/trial_index",
                                  std::vector<std::int64_t>{0, 1, 2, 3, 4, 5});
     // Trial 5 failed: it is left out of every count.

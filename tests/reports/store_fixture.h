@@ -136,6 +136,16 @@ struct FixtureOptions {
   std::string short_column;
 };
 
+// The root attributes the store reader requires, with placeholder text and
+// seed 1, for the tests that build a small store by hand.
+inline void WriteMinimalStoreAttributes(h5::File& file, std::int64_t trials_planned) {
+  for (const char* a : {"corridor_version", "created_utc", "config_yaml"}) {
+    file.SetAttribute(a, "x");
+  }
+  file.SetAttribute("seed", std::int64_t{1});
+  file.SetAttribute("trials_planned", trials_planned);
+}
+
 // Writes a fixture store at path (replacing any file there).
 inline void WriteFixtureStore(const std::string& path, const FixtureOptions& options = {}) {
   h5::File file = h5::File::Create(path);

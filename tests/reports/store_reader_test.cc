@@ -141,9 +141,7 @@ TEST(StoreReader, WrongTypeOfRequiredColumnIsAnInputError) {
   ScratchDir dir;
   {
     h5::File f = h5::File::Create(dir / "c.h5");
-    for (const char* a : {"corridor_version", "created_utc", "config_yaml"}) f.SetAttribute(a, "x");
-    f.SetAttribute("seed", std::int64_t{1});
-    f.SetAttribute("trials_planned", std::int64_t{1});
+    testing::WriteMinimalStoreAttributes(f, 1);
     f.WriteDataset<std::int64_t>("/trials/trial_index", std::vector<std::int64_t>{0});
     f.WriteDataset<std::int32_t>("/trials/status", std::vector<std::int32_t>{0});
     f.WriteDataset<std::string>("/trials/failure_reason", std::vector<std::string>{""});
