@@ -23,6 +23,8 @@ void ClosedLoopSettings::Validate() const {
   }
   if (!(reference_elastic_weight >= 0.0))
     throw ApiError("ClosedLoopSettings: reference_elastic_weight must be >= 0");
+  if (recovery_iterations < 0 || recovery_iterations > 100)
+    throw ApiError("ClosedLoopSettings: recovery_iterations must be in [0, 100]");
   tracking.Validate();
   reference.Validate();
 }
@@ -32,7 +34,7 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
                    "bank_state_weight", "control_weight", "error_tolerance", "bank_error_max_deg",
                    "path_slack_weight", "export_directory", "objective", "bank_deg",
                    "linearize_about_plan", "keep_reference_bank_sign", "path_margin",
-                   "reference_elastic_weight"});
+                   "reference_elastic_weight", "recovery_iterations"});
   ClosedLoopSettings s;
   s.reference = base;
   s.cycles = static_cast<int>(node.GetIntIn("cycles", 1, 1000, s.cycles));
@@ -53,6 +55,8 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
   s.linearize_about_plan = node.GetBool("linearize_about_plan", s.linearize_about_plan);
   s.reference_elastic_weight =
       node.GetDoubleIn("reference_elastic_weight", 0.0, 1e9, s.reference_elastic_weight);
+  s.recovery_iterations =
+      static_cast<int>(node.GetIntIn("recovery_iterations", 0, 100, s.recovery_iterations));
   if (node.Has("path_margin")) {
     const ConfigNode pm = node.Child("path_margin");
     pm.ExpectOnly({"heat_rate", "dynamic_pressure", "normal_load"});
@@ -126,6 +130,44 @@ plant::BankCommand CommandFrom(const scp::NodeTrajectory& plan) {
   return plant::BankCommand(plan.time_s, bank);
 }
 
+// The nominal model flown from x0 over the grid of `guide` under its
+// bank-rate history (classical Runge-Kutta, one step per interval, the rate
+// linear between nodes): a dynamically consistent trajectory next to `guide`,
+// to linearize a reference SOCP about.
+scp::NodeTrajectory Propagate(const models::EntryModel& model, const scp::NodeTrajectory& guide,
+                              const models::Vector7& x0) {
+  const models::Scaling& s = model.scaling();
+  auto rhs = [&model](const models::Vector7& x, double u) {
+    models::Vector7 f = model.Drift(x) + model.RotationTerms(x);
+    f[models::kSigma] += u;
+    return f;
+  };
+  scp::NodeTrajectory out = guide;
+  out.x.front() = x0;
+  for (std::size_t i = 0; i + 1 < guide.size(); ++i) {
+    const double h = s.TimeToScaled(guide.time_s[i + 1] - guide.time_s[i]);
+    const double u0 = guide.u[i], u1 = guide.u[i + 1], um = 0.5 * (u0 + u1);
+    const models::Vector7& x = out.x[i];
+    const models::Vector7 k1 = rhs(x, u0);
+    const models::Vector7 k2 = rhs(x + 0.5 * h * k1, um);
+    const models::Vector7 k3 = rhs(x + 0.5 * h * k2, um);
+    const models::Vector7 k4 = rhs(x + h * k3, u1);
+    out.x[i + 1] = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return out;
+}
+
+// The solver iterations summed over an SCP run, and its last subproblem's
+// status.
+int IterationsOf(const scp::ScpResult& r) {
+  int n = 0;
+  for (const auto& h : r.history) n += h.solver_iterations;
+  return n;
+}
+std::string StatusOf(const scp::ScpResult& r) {
+  return r.history.empty() ? std::string("none") : r.history.back().solver_status;
+}
+
 }  // namespace
 
 TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
@@ -157,42 +199,38 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
       CycleRecord rec;
       rec.cycle = k;
       rec.time_s = tk;
+      // The per-cycle reference problem of online guidance: from the current
+      // state to the (current) target over the remaining horizon.
+      scp::ScpProblem problem;
+      problem.initial_state = x_nav;
+      problem.initial_time_s = tk;
+      problem.final_time_s = tf;
+      problem.target = flown_mission.target;
+      problem.limits = mission_.limits;
+      scp::ScpSettings rs = settings_.reference;
+      rs.intervals = intervals;
+      rs.max_iterations = 1;
+      rs.initial_guess_bank_deg.reset();
       if (online_) {
-        // One reference SOCP from the current state to the (current) target.
-        scp::ScpSettings rs = settings_.reference;
-        rs.intervals = intervals;
-        rs.max_iterations = 1;
-        rs.initial_guess_bank_deg.reset();
-        scp::ScpProblem problem;
-        problem.initial_state = x_nav;
-        problem.initial_time_s = tk;
-        problem.final_time_s = tf;
-        problem.target = flown_mission.target;
-        problem.limits = mission_.limits;
+        // One reference SOCP, linearized about the previous reference.
         scp::NodeTrajectory guess = Resample(reference, tk, tf, intervals);
         guess.x.front() = x_nav;
-        // The single SCP iteration's solver iterations and status.
-        auto iterations_of = [](const scp::ScpResult& x) {
-          return x.history.empty() ? 0 : x.history.front().solver_iterations;
-        };
-        auto status_of = [](const scp::ScpResult& x) {
-          return x.history.empty() ? std::string("none") : x.history.front().solver_status;
-        };
         scp::ScpResult r = scp::Optimize(model, problem, rs, &guess);
         ++out.solver_calls;
-        rec.reference_iterations = iterations_of(r);
-        rec.reference_status = status_of(r);
+        rec.reference_iterations = IterationsOf(r);
+        rec.reference_status = StatusOf(r);
         // An infeasible exact problem (the target or a limit is out of the
         // linearization's reach from the current state, typically in the
         // last cycles) is retried elastic: the best reference toward the
         // target within the limits, recorded as "elastic_<status>".
         if (r.status == scp::ScpStatus::kSolverFailure &&
             settings_.reference_elastic_weight > 0.0) {
-          problem.elastic_weight = settings_.reference_elastic_weight;
-          scp::ScpResult elastic = scp::Optimize(model, problem, rs, &guess);
+          scp::ScpProblem elastic_problem = problem;
+          elastic_problem.elastic_weight = settings_.reference_elastic_weight;
+          scp::ScpResult elastic = scp::Optimize(model, elastic_problem, rs, &guess);
           ++out.solver_calls;
-          rec.reference_iterations += iterations_of(elastic);
-          rec.reference_status = "elastic_" + status_of(elastic);
+          rec.reference_iterations += IterationsOf(elastic);
+          rec.reference_status = "elastic_" + StatusOf(elastic);
           elastic.solver_time_s += r.solver_time_s;  // both solves count
           if (elastic.status != scp::ScpStatus::kSolverFailure) {
             r = std::move(elastic);
@@ -215,14 +253,52 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
       if (!online_ && settings_.linearize_about_plan && last_plan.size() >= 2) {
         about = Resample(last_plan, tk, tf, intervals);
       }
-      const TrackingResult tr = SolveTracking(model, grid, x_nav, mission_.limits,
-                                              settings_.tracking, about ? &*about : nullptr);
+      TrackingResult tr = SolveTracking(model, grid, x_nav, mission_.limits, settings_.tracking,
+                                        about ? &*about : nullptr);
       ++out.solver_calls;
       rec.tracking_solve_s = tr.solve_time_s;
       rec.tracking_iterations = tr.iterations;
-      rec.tracking_status = socp::ToString(tr.status);
       out.solver_time_total_s += tr.solve_time_s;
       out.solver_time_max_s = std::max(out.solver_time_max_s, tr.solve_time_s);
+      // Online re-plan after a failed tracking QCQP (see
+      // ClosedLoopSettings::recovery_iterations): an elastic reference SCP
+      // from the nominal flight under the reference's bank history, then the
+      // tracking QCQP about it. The cycle's times and iterations include both
+      // attempts; its statuses are the re-plan's.
+      if (online_ && !tr.usable && settings_.recovery_iterations > 0) {
+        scp::ScpProblem recovery_problem = problem;
+        recovery_problem.elastic_weight = settings_.reference_elastic_weight;
+        scp::ScpSettings recovery_settings = rs;
+        recovery_settings.max_iterations = settings_.recovery_iterations;
+        const scp::NodeTrajectory flown = Propagate(model, grid, x_nav);
+        const scp::ScpResult r = scp::Optimize(model, recovery_problem, recovery_settings, &flown);
+        out.solver_calls += std::max(1, r.iterations);
+        rec.reference_iterations += IterationsOf(r);
+        rec.reference_status = "recovery_" + StatusOf(r);
+        rec.reference_solve_s += r.solver_time_s;
+        out.solver_time_total_s += r.solver_time_s;
+        out.solver_time_max_s = std::max(out.solver_time_max_s, r.solver_time_s);
+        if (r.status != scp::ScpStatus::kSolverFailure && r.trajectory.size() == grid.size()) {
+          const scp::NodeTrajectory replanned = Resample(r.trajectory, tk, tf, intervals);
+          TrackingResult retry =
+              SolveTracking(model, replanned, x_nav, mission_.limits, settings_.tracking);
+          ++out.solver_calls;
+          rec.tracking_solve_s += retry.solve_time_s;
+          rec.tracking_iterations += retry.iterations;
+          out.solver_time_total_s += retry.solve_time_s;
+          out.solver_time_max_s = std::max(out.solver_time_max_s, retry.solve_time_s);
+          tr.status = retry.status;
+          if (retry.usable) {
+            tr = std::move(retry);
+            reference = r.trajectory;
+            if (rec.fallback) {  // the cycle's first reference had failed
+              rec.fallback = false;
+              --out.solver_failures;
+            }
+          }
+        }
+      }
+      rec.tracking_status = socp::ToString(tr.status);
       if (tr.usable) {
         command = CommandFrom(tr.plan);
         last_plan = tr.plan;

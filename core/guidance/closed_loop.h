@@ -12,9 +12,11 @@
 // on [t_k, t_k+1] as a piecewise-linear bank command through the rate-limited
 // actuator. The plant flies the true (dispersed) environment; guidance uses
 // nominal models and the navigated state (true state plus the navigation
-// error of the cycle). When a convex solve fails, guidance keeps flying the
-// last good command (and keeps the last good reference) and records a
-// fallback; a trial never crashes.
+// error of the cycle). When an online cycle's tracking QCQP fails, the cycle
+// first re-plans its reference from a nominal flight (see
+// ClosedLoopSettings::recovery_iterations). When a convex solve still fails,
+// guidance keeps flying the last good command (and keeps the last good
+// reference) and records a fallback; a trial never crashes.
 
 #include <memory>
 
@@ -45,6 +47,21 @@ struct ClosedLoopSettings {
   // the nearest reference the nominal model can fly instead of falling back
   // to the previous one. 0 disables the retry (the cycle then falls back).
   double reference_elastic_weight = 1.0;
+  // Online guidance: when a cycle's tracking QCQP fails (typically infeasible
+  // within the state-error tolerance because the single-iteration reference
+  // has drifted away from what the nominal model can fly, which happens when
+  // the target is out of reach), the cycle re-plans once before falling
+  // back. The nominal model is flown from the current state under the
+  // reference's bank-rate history; an elastic reference SCP (weight
+  // reference_elastic_weight) runs from that dynamically consistent
+  // trajectory for up to this many iterations, and the tracking QCQP is
+  // solved again about its result. The cycle's reference_status then reads
+  // "recovery_<status>". 0 disables the re-plan (the cycle falls back to the
+  // last good command, as before). On the four Table 6.1 online trials
+  // (seed 20261212) whose targets are out of reach, which dived to 4-12 km
+  // with q up to 63 % over its limit, 10 iterations bring them to 19-23 km
+  // with q and n held; see README ("Guidance details").
+  int recovery_iterations = 10;
   // The per-cycle reference SOCP of online guidance (its objective, trust
   // region and solver settings; the grid and iteration count are set per cycle).
   scp::ScpSettings reference;

@@ -1,7 +1,12 @@
 // Benchmark of core/guidance/closed_loop.cc: time per guidance cycle (the
 // reference SOCP of online guidance and the tracking QCQP) across a flight
-// under the Table 6.1 case 1 dispersions.
+// under the Table 6.1 case 1 dispersions (offline: arg 0, online: arg 1), and
+// online for an out-of-reach target (arg 2: the Table 6.1 online campaign's
+// trial 122, whose cycles re-plan after failed tracking QCQPs).
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <string>
 
 #include "core/guidance/closed_loop.h"
 #include "dispersions/dispersion_set.h"
@@ -10,7 +15,8 @@ namespace corridor::guidance {
 namespace {
 
 void BM_GuidedFlight(benchmark::State& state) {
-  const bool online = state.range(0) == 1;
+  const bool online = state.range(0) >= 1;
+  const bool out_of_reach = state.range(0) == 2;
   static const mission::Mission m =
       mission::LoadMission(std::string(CORRIDOR_SOURCE_DIR) + "/configs/missions/rlv-entry.yaml");
   static const auto model = std::make_shared<const models::EntryModel>(m.model);
@@ -23,13 +29,27 @@ void BM_GuidedFlight(benchmark::State& state) {
   setup.environment.density_multiplier = 1.05;
   setup.environment.lift_multiplier = 1.05;
   setup.environment.drag_multiplier = 1.05;
+  if (out_of_reach) {  // the sampled inputs of that trial (seed 20261212)
+    setup.initial_state.altitude_m += -54.756455309282586;
+    setup.initial_state.longitude_deg += 0.00566969534446108;
+    setup.initial_state.latitude_deg += 0.030039397528491885;
+    setup.initial_state.speed_m_s += -13.241937206933784;
+    setup.initial_state.flight_path_deg += 0.025676331174244046;
+    setup.initial_state.heading_deg += 0.02112201092305939;
+    setup.environment.density_multiplier = 1.0140763797351242;
+    setup.environment.lift_multiplier = 0.9741745730227371;
+    setup.environment.drag_multiplier = 1.0391289389776683;
+  }
   TrialOutcome o;
   for (auto _ : state) {
     o = g.Fly(setup);
     benchmark::DoNotOptimize(o);
   }
-  double ref_max = 0, ref_total = 0, trk_max = 0, trk_total = 0, first = 0;
+  double ref_max = 0, ref_total = 0, trk_max = 0, trk_total = 0, first = 0, cycle_max = 0;
+  double recoveries = 0;
   for (const CycleRecord& c : o.cycles) {
+    cycle_max = std::max(cycle_max, c.reference_solve_s + c.tracking_solve_s);
+    if (c.reference_status.rfind("recovery_", 0) == 0) recoveries += 1;
     ref_max = std::max(ref_max, c.reference_solve_s);
     trk_max = std::max(trk_max, c.tracking_solve_s);
     ref_total += c.reference_solve_s;
@@ -43,9 +63,11 @@ void BM_GuidedFlight(benchmark::State& state) {
   state.counters["mean_cycle_s"] = (ref_total + trk_total) / n;
   state.counters["max_reference_s"] = ref_max;
   state.counters["max_tracking_s"] = trk_max;
-  state.SetLabel(online ? "online" : "offline");
+  state.counters["max_cycle_s"] = cycle_max;
+  state.counters["recovery_cycles"] = recoveries;
+  state.SetLabel(out_of_reach ? "online, out of reach" : (online ? "online" : "offline"));
 }
-BENCHMARK(BM_GuidedFlight)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_GuidedFlight)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 }  // namespace corridor::guidance

@@ -206,6 +206,41 @@ TEST_F(ClosedLoop, OnlineGuidanceReachesTargetWithNavigationErrors) {
   ExpectReachesTarget(o, mission_->target, 5e3);
 }
 
+// Table 6.1 online campaign (seed 20261212) trial 122: CL -2.6 %, CD +3.9 %,
+// density +1.4 %. Its target lies 130 km beyond what full lift up reaches.
+// From cycle 12 on, the tracking QCQP is infeasible about the single-iteration
+// references, which no longer describe a flyable trajectory; without the
+// re-plan guidance flew its last good command and dived to 7.5 km with q 63 %
+// over its limit. The re-plan must bring it to the interface altitude and
+// attitude with the limits held, short of the target.
+TEST_F(ClosedLoop, OnlineGuidanceReplansWhenTheTargetIsOutOfReach) {
+  TrialSetup setup = Setup("");
+  setup.initial_state.altitude_m += -54.756455309282586;
+  setup.initial_state.longitude_deg += 0.00566969534446108;
+  setup.initial_state.latitude_deg += 0.030039397528491885;
+  setup.initial_state.speed_m_s += -13.241937206933784;
+  setup.initial_state.flight_path_deg += 0.025676331174244046;
+  setup.initial_state.heading_deg += 0.02112201092305939;
+  setup.environment.density_multiplier = 1.0140763797351242;
+  setup.environment.lift_multiplier = 0.9741745730227371;
+  setup.environment.drag_multiplier = 1.0391289389776683;
+  const TrialOutcome o = FlyClosed(true, setup);
+  ASSERT_EQ(o.status, TrialStatus::kOk) << o.failure_reason;
+  EXPECT_LT(o.lift_up.range_margin_m, -100e3);  // out of reach: the premise
+  bool replanned = false;
+  for (const CycleRecord& c : o.cycles) replanned |= c.reference_status.rfind("recovery_", 0) == 0;
+  EXPECT_TRUE(replanned);
+  const plant::FlightState& f = o.report.flight.final_state;
+  EXPECT_EQ(o.report.flight.termination, plant::Termination::kFinalTime);
+  EXPECT_GT(o.report.miss_distance_m, 100e3);
+  EXPECT_NEAR(f.altitude_m, mission_->target.altitude_m, 5e3);
+  EXPECT_NEAR(f.flight_path_deg, mission_->target.flight_path_deg, 2.0);
+  EXPECT_NEAR(std::remainder(f.heading_deg - mission_->target.heading_deg, 360.0), 0.0, 2.0);
+  EXPECT_GE(o.report.margin_dynamic_pressure, 0.0);
+  EXPECT_GE(o.report.margin_normal_load, 0.0);
+  EXPECT_GE(o.report.margin_heat_rate, o.lift_up.margin_heat_rate - 0.03);
+}
+
 TEST(ClosedLoopSettingsParsing, WeightsAndErrors) {
   const scp::ScpSettings base;
   const ConfigNode ok = ConfigNode::LoadString(
@@ -230,7 +265,7 @@ TEST(ClosedLoopSettingsParsing, WeightsAndErrors) {
   }
 }
 
-TEST(ClosedLoopSettingsParsing, PathMarginBankSignAndElasticReference) {
+TEST(ClosedLoopSettingsParsing, PathMarginBankSignElasticReferenceAndRecovery) {
   const scp::ScpSettings base;
   const ClosedLoopSettings d;
   EXPECT_DOUBLE_EQ(d.tracking.path_margin.heat_rate, 0.025);
@@ -238,19 +273,22 @@ TEST(ClosedLoopSettingsParsing, PathMarginBankSignAndElasticReference) {
   EXPECT_DOUBLE_EQ(d.tracking.path_margin.normal_load, 0.05);
   EXPECT_TRUE(d.tracking.keep_reference_bank_sign);
   EXPECT_DOUBLE_EQ(d.reference_elastic_weight, 1.0);
+  EXPECT_EQ(d.recovery_iterations, 10);
   const ConfigNode ok = ConfigNode::LoadString(
       "guidance:\n  path_margin: {dynamic_pressure: 0.1}\n  keep_reference_bank_sign: false\n"
-      "  reference_elastic_weight: 0\n",
+      "  reference_elastic_weight: 0\n  recovery_iterations: 0\n",
       "g.yaml");
   const ClosedLoopSettings s = ParseClosedLoopSettings(ok.Child("guidance"), base);
   EXPECT_DOUBLE_EQ(s.tracking.path_margin.dynamic_pressure, 0.1);
   EXPECT_DOUBLE_EQ(s.tracking.path_margin.heat_rate, 0.025);
   EXPECT_FALSE(s.tracking.keep_reference_bank_sign);
   EXPECT_DOUBLE_EQ(s.reference_elastic_weight, 0.0);
+  EXPECT_EQ(s.recovery_iterations, 0);
   for (const char* text :
        {"guidance:\n  path_margin: {heat_rate: 0.6}\n", "guidance:\n  path_margin: 0.05\n",
         "guidance:\n  path_margin: {heat: 0.05}\n", "guidance:\n  keep_reference_bank_sign: 3\n",
-        "guidance:\n  reference_elastic_weight: -1\n"}) {
+        "guidance:\n  reference_elastic_weight: -1\n", "guidance:\n  recovery_iterations: 101\n",
+        "guidance:\n  recovery_iterations: 2.5\n"}) {
     const ConfigNode bad = ConfigNode::LoadString(text, "g.yaml");
     try {
       ParseClosedLoopSettings(bad.Child("guidance"), base);
