@@ -130,33 +130,6 @@ plant::BankCommand CommandFrom(const scp::NodeTrajectory& plan) {
   return plant::BankCommand(plan.time_s, bank);
 }
 
-// The nominal model flown from x0 over the grid of `guide` under its
-// bank-rate history (classical Runge-Kutta, one step per interval, the rate
-// linear between nodes): a dynamically consistent trajectory next to `guide`,
-// to linearize a reference SOCP about.
-scp::NodeTrajectory Propagate(const models::EntryModel& model, const scp::NodeTrajectory& guide,
-                              const models::Vector7& x0) {
-  const models::Scaling& s = model.scaling();
-  auto rhs = [&model](const models::Vector7& x, double u) {
-    models::Vector7 f = model.Drift(x) + model.RotationTerms(x);
-    f[models::kSigma] += u;
-    return f;
-  };
-  scp::NodeTrajectory out = guide;
-  out.x.front() = x0;
-  for (std::size_t i = 0; i + 1 < guide.size(); ++i) {
-    const double h = s.TimeToScaled(guide.time_s[i + 1] - guide.time_s[i]);
-    const double u0 = guide.u[i], u1 = guide.u[i + 1], um = 0.5 * (u0 + u1);
-    const models::Vector7& x = out.x[i];
-    const models::Vector7 k1 = rhs(x, u0);
-    const models::Vector7 k2 = rhs(x + 0.5 * h * k1, um);
-    const models::Vector7 k3 = rhs(x + 0.5 * h * k2, um);
-    const models::Vector7 k4 = rhs(x + h * k3, u1);
-    out.x[i + 1] = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  }
-  return out;
-}
-
 // The solver iterations summed over an SCP run, and its last subproblem's
 // status.
 int IterationsOf(const scp::ScpResult& r) {
@@ -270,7 +243,8 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
         recovery_problem.elastic_weight = settings_.reference_elastic_weight;
         scp::ScpSettings recovery_settings = rs;
         recovery_settings.max_iterations = settings_.recovery_iterations;
-        const scp::NodeTrajectory flown = Propagate(model, grid, x_nav);
+        const scp::NodeTrajectory flown =
+            scp::FlyOnGrid(model, recovery_problem, intervals, scp::BankCommandOf(grid, s));
         const scp::ScpResult r = scp::Optimize(model, recovery_problem, recovery_settings, &flown);
         out.solver_calls += std::max(1, r.iterations);
         rec.reference_iterations += IterationsOf(r);

@@ -51,11 +51,11 @@ struct ClosedLoopSettings {
   // within the state-error tolerance because the single-iteration reference
   // has drifted away from what the nominal model can fly, which happens when
   // the target is out of reach), the cycle re-plans once before falling
-  // back. The nominal model is flown from the current state under the
-  // reference's bank-rate history; an elastic reference SCP (weight
-  // reference_elastic_weight) runs from that dynamically consistent
-  // trajectory for up to this many iterations, and the tracking QCQP is
-  // solved again about its result. The cycle's reference_status then reads
+  // back. The reference's bank history is flown from the current state
+  // through the plant with nominal models (scp::FlyOnGrid); an elastic
+  // reference SCP (weight reference_elastic_weight) runs from that
+  // dynamically consistent trajectory for up to this many iterations, and
+  // the tracking QCQP is solved again about its result. The cycle's reference_status then reads
   // "recovery_<status>". 0 disables the re-plan (the cycle falls back to the
   // last good command, as before). On the four Table 6.1 online trials
   // (seed 20261212) whose targets are out of reach, which dived to 4-12 km

@@ -711,15 +711,8 @@ ScpProblem ProblemFromMission(const mission::Mission& m, const models::Scaling& 
   return p;
 }
 
-namespace {
-
-// Flies the nominal model from the initial state under the bank command that
-// runs linearly from `start_bank_deg` at t0 to `end_bank_deg` at tf (reached
-// through the rate-limited actuator from the entry bank) and samples it on
-// the grid, bank rates included.
-NodeTrajectory PropagateGuess(const models::EntryModel& model, const ScpProblem& problem,
-                              int intervals, double start_bank_deg, double end_bank_deg,
-                              plant::FlightSummary* summary) {
+NodeTrajectory FlyOnGrid(const models::EntryModel& model, const ScpProblem& problem, int intervals,
+                         const plant::BankCommand& command, plant::FlightSummary* summary) {
   const models::Scaling& s = model.scaling();
   plant::PlantOptions options;
   options.altitude_floor_m = -1e9;  // the guess may dip arbitrarily: never stop early
@@ -729,8 +722,6 @@ NodeTrajectory PropagateGuess(const models::EntryModel& model, const ScpProblem&
   options.bank_rate_limit_deg_s = problem.limits.bank_rate_max_deg_s;
   const plant::FlightState start =
       plant::FlightState::FromScaled(problem.initial_state, problem.initial_time_s, s);
-  const plant::BankCommand command({problem.initial_time_s, problem.final_time_s},
-                                   {start_bank_deg, end_bank_deg});
   plant::Trajectory traj;
   const plant::FlightSummary flown =
       plant::Fly(model, {}, options, start, command, problem.final_time_s, &traj);
@@ -749,6 +740,19 @@ NodeTrajectory PropagateGuess(const models::EntryModel& model, const ScpProblem&
   }
   guess.x.front() = problem.initial_state;
   return guess;
+}
+
+namespace {
+
+// The nominal flight under the bank command that runs linearly from
+// `start_bank_deg` at t0 to `end_bank_deg` at tf (reached through the
+// rate-limited actuator from the entry bank), on the grid.
+NodeTrajectory PropagateGuess(const models::EntryModel& model, const ScpProblem& problem,
+                              int intervals, double start_bank_deg, double end_bank_deg,
+                              plant::FlightSummary* summary) {
+  const plant::BankCommand command({problem.initial_time_s, problem.final_time_s},
+                                   {start_bank_deg, end_bank_deg});
+  return FlyOnGrid(model, problem, intervals, command, summary);
 }
 
 // The cosine between the full step z - ref and the previous one, both in

@@ -33,6 +33,8 @@
 
 #include "core/mission/mission.h"
 #include "core/models/entry_dynamics.h"
+#include "core/plant/bank_command.h"
+#include "core/plant/plant.h"
 #include "core/solver/socp.h"
 
 namespace corridor::scp {
@@ -209,6 +211,16 @@ struct ScpResult {
 // (iteration limit, stalled progress) with finite x, primal and dual residuals
 // <= 1e-6 and relative gap <= 1e-3 (the next linearization corrects it).
 bool UsableSolution(const socp::Result& result);
+
+// Flies the nominal model (the CVODE plant, nominal environment) from the
+// problem's initial state and time under `command` to its final time, and
+// samples the flight on `intervals` equal steps, bank rates included; the
+// first node is the initial state exactly. A flight that fails early holds
+// its last state on the remaining nodes. `summary`, when given, receives the
+// flight's summary.
+NodeTrajectory FlyOnGrid(const models::EntryModel& model, const ScpProblem& problem, int intervals,
+                         const plant::BankCommand& command,
+                         plant::FlightSummary* summary = nullptr);
 
 // Propagates the nominal dynamics from the initial state with a constant bank
 // (see ScpSettings::initial_guess_bank_deg) and samples it on the grid: the
