@@ -12,9 +12,6 @@
 
 namespace corridor::guidance {
 
-using models::kDegToRad;
-using models::kRadToDeg;
-
 void ClosedLoopSettings::Validate() const {
   if (cycles < 1 || cycles > 1000)
     throw ApiError("ClosedLoopSettings: cycles must be in [1, 1000]");
@@ -124,12 +121,6 @@ models::Vector7 Navigated(const plant::FlightState& truth, const StateError& e,
   return n.ToScaled(s);
 }
 
-plant::BankCommand CommandFrom(const scp::NodeTrajectory& plan) {
-  std::vector<double> bank(plan.size());
-  for (std::size_t i = 0; i < plan.size(); ++i) bank[i] = plan.x[i][models::kSigma] * kRadToDeg;
-  return plant::BankCommand(plan.time_s, bank);
-}
-
 // The solver iterations summed over an SCP run, and its last subproblem's
 // status.
 int IterationsOf(const scp::ScpResult& r) {
@@ -156,8 +147,8 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
     const double tf = mission_.flight_time_s;
     const double cycle_s = (tf - t0) / settings_.cycles;
     scp::NodeTrajectory reference = reference_;
-    plant::BankCommand command = CommandFrom(reference);  // the last good command
-    scp::NodeTrajectory last_plan;                        // the last good tracking plan
+    plant::BankCommand command = scp::BankCommandOf(reference, s);  // the last good command
+    scp::NodeTrajectory last_plan;                                  // the last good tracking plan
     bool changed = false;
     for (int k = 0; k < settings_.cycles; ++k) {
       const double tk = t0 + k * cycle_s;
@@ -274,7 +265,7 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
       }
       rec.tracking_status = socp::ToString(tr.status);
       if (tr.usable) {
-        command = CommandFrom(tr.plan);
+        command = scp::BankCommandOf(tr.plan, s);
         last_plan = tr.plan;
       } else {
         ++out.solver_failures;

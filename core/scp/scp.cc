@@ -459,9 +459,8 @@ class Transcription {
 
   // l1 distance of the final node from the terminal conditions (dimensionless).
   double TerminalError(const Iterate& z) const {
-    const int states[5] = {models::kR, models::kTheta, models::kPhi, models::kGamma, models::kPsi};
     double e = 0.0;
-    for (int t = 0; t < 5; ++t) e += std::abs(z.x.back()[states[t]] - target_[t]);
+    for (int t = 0; t < 5; ++t) e += std::abs(z.x.back()[kTerminalStates[t]] - target_[t]);
     return e;
   }
 
@@ -792,7 +791,6 @@ NodeTrajectory InitialGuess(const models::EntryModel& model, const ScpProblem& p
       s.RadiusFromAltitude(problem.target.altitude_m), problem.target.longitude_deg * kDegToRad,
       problem.target.latitude_deg * kDegToRad, problem.target.flight_path_deg * kDegToRad,
       problem.target.heading_deg * kDegToRad};
-  const int states[5] = {models::kR, models::kTheta, models::kPhi, models::kGamma, models::kPsi};
   const double limit = std::min(60.0, problem.limits.bank_max_deg);
   NodeTrajectory best;
   double best_score = std::numeric_limits<double>::infinity();
@@ -804,7 +802,8 @@ NodeTrajectory InitialGuess(const models::EntryModel& model, const ScpProblem& p
       const Vector7& xf = guess.x.back();
       double score = 0.0;
       for (int t = 0; t < 5; ++t) {
-        score = std::max(score, std::abs(xf[states[t]] - target[t]) / radius[states[t]]);
+        score = std::max(score,
+                         std::abs(xf[kTerminalStates[t]] - target[t]) / radius[kTerminalStates[t]]);
       }
       const double excess =
           std::max({0.0, flown.heat_rate_W_m2.value / problem.limits.heat_rate_W_m2 - 1.0,

@@ -94,7 +94,8 @@ struct ScpSettings {
   // (in units of the tolerance), the next linearization point is the
   // midpoint of the step when c < -0.3 (a reversal, the start of a cycle)
   // and twice the step when c > 0.95 (a steady drift, which the proximal
-  // term slows down); the proximal weight is then not raised either.
+  // term slows down); from c > 0.9 on, the proximal weight is not raised
+  // either.
   // Convergence is still judged on the full step z - ref, and a converged
   // trajectory is a subproblem's solution z, so this changes the path, not
   // the criterion. Unset: on for the min-heat-load objective, whose
