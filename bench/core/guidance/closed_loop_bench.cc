@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/guidance/closed_loop.h"
-#include "dispersions/dispersion_set.h"
+#include "montecarlo/campaign.h"
 
 namespace corridor::guidance {
 namespace {
@@ -29,16 +29,12 @@ void BM_GuidedFlight(benchmark::State& state) {
   setup.environment.density_multiplier = 1.05;
   setup.environment.lift_multiplier = 1.05;
   setup.environment.drag_multiplier = 1.05;
-  if (out_of_reach) {  // the sampled inputs of that trial (seed 20261212)
-    setup.initial_state.altitude_m += -54.756455309282586;
-    setup.initial_state.longitude_deg += 0.00566969534446108;
-    setup.initial_state.latitude_deg += 0.030039397528491885;
-    setup.initial_state.speed_m_s += -13.241937206933784;
-    setup.initial_state.flight_path_deg += 0.025676331174244046;
-    setup.initial_state.heading_deg += 0.02112201092305939;
-    setup.environment.density_multiplier = 1.0140763797351242;
-    setup.environment.lift_multiplier = 0.9741745730227371;
-    setup.environment.drag_multiplier = 1.0391289389776683;
+  if (out_of_reach) {  // that trial, sampled from (seed, index) as the campaign does
+    static const montecarlo::CampaignConfig campaign = montecarlo::LoadCampaign(
+        std::string(CORRIDOR_SOURCE_DIR) + "/configs/campaigns/table6-1-online.yaml");
+    setup = montecarlo::MakeTrialSetup(
+        campaign, campaign.dispersions.Sample(campaign.seed, 122,
+                                              static_cast<std::uint64_t>(campaign.trials)));
   }
   TrialOutcome o;
   for (auto _ : state) {

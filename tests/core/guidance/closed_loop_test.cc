@@ -15,6 +15,8 @@ namespace corridor::guidance {
 namespace {
 
 const std::string kMission = std::string(CORRIDOR_SOURCE_DIR) + "/configs/missions/rlv-entry.yaml";
+const std::string kOnlineCampaign =
+    std::string(CORRIDOR_SOURCE_DIR) + "/configs/campaigns/table6-1-online.yaml";
 
 // The nominal reference is optimized once for the whole suite.
 class ClosedLoop : public ::testing::Test {
@@ -36,11 +38,18 @@ class ClosedLoop : public ::testing::Test {
 
   // A trial flying the named dispersion set's trial 0.
   static TrialSetup Setup(const std::string& dispersion) {
+    if (dispersion.empty()) {
+      TrialSetup s;
+      s.initial_state = mission_->entry;
+      return s;
+    }
+    return Setup(dispersions::NamedDispersionSet(dispersion)->Sample(7, 0, 1));
+  }
+
+  // A trial flying the given sampled inputs.
+  static TrialSetup Setup(const dispersions::TrialInputs& in) {
     TrialSetup s;
     s.initial_state = mission_->entry;
-    if (dispersion.empty()) return s;
-    const dispersions::TrialInputs in =
-        dispersions::NamedDispersionSet(dispersion)->Sample(7, 0, 1);
     const dispersions::StateDelta d = in.InitialStateDelta();
     s.initial_state.altitude_m += d.altitude_m;
     s.initial_state.longitude_deg += d.longitude_deg;
@@ -53,8 +62,9 @@ class ClosedLoop : public ::testing::Test {
     s.environment.drag_multiplier = in.DragMultiplier();
     if (!in.navigation.empty()) {
       const dispersions::NavigationErrorModel nav = in.navigation;
-      s.navigation_error = [nav](int cycle) {
-        const dispersions::StateDelta e = nav.At(7, 0, static_cast<std::uint64_t>(cycle));
+      const std::uint64_t seed = in.seed, trial = in.trial_index;
+      s.navigation_error = [nav, seed, trial](int cycle) {
+        const dispersions::StateDelta e = nav.At(seed, trial, static_cast<std::uint64_t>(cycle));
         return StateError{e.altitude_m, e.longitude_deg,   e.latitude_deg,
                           e.speed_m_s,  e.flight_path_deg, e.heading_deg};
       };
@@ -206,24 +216,20 @@ TEST_F(ClosedLoop, OnlineGuidanceReachesTargetWithNavigationErrors) {
   ExpectReachesTarget(o, mission_->target, 5e3);
 }
 
-// Table 6.1 online campaign (seed 20261212) trial 122: CL -2.6 %, CD +3.9 %,
-// density +1.4 %. Its target lies 130 km beyond what full lift up reaches.
-// From cycle 12 on, the tracking QCQP is infeasible about the single-iteration
-// references, which no longer describe a flyable trajectory; without the
-// re-plan guidance flew its last good command and dived to 7.5 km with q 63 %
-// over its limit. The re-plan must bring it to the interface altitude and
-// attitude with the limits held, short of the target.
+// Trial 122 of the shipped Table 6.1 online campaign (seed 20261212):
+// CL -2.6 %, CD +3.9 %, density +1.4 %. Its target lies 130 km beyond what
+// full lift up reaches. From cycle 12 on, the tracking QCQP is infeasible
+// about the single-iteration references, which no longer describe a flyable
+// trajectory; without the re-plan guidance flew its last good command and
+// dived to 7.5 km with q 63 % over its limit. The re-plan must bring it to the
+// interface altitude and attitude with the limits held, short of the target.
 TEST_F(ClosedLoop, OnlineGuidanceReplansWhenTheTargetIsOutOfReach) {
-  TrialSetup setup = Setup("");
-  setup.initial_state.altitude_m += -54.756455309282586;
-  setup.initial_state.longitude_deg += 0.00566969534446108;
-  setup.initial_state.latitude_deg += 0.030039397528491885;
-  setup.initial_state.speed_m_s += -13.241937206933784;
-  setup.initial_state.flight_path_deg += 0.025676331174244046;
-  setup.initial_state.heading_deg += 0.02112201092305939;
-  setup.environment.density_multiplier = 1.0140763797351242;
-  setup.environment.lift_multiplier = 0.9741745730227371;
-  setup.environment.drag_multiplier = 1.0391289389776683;
+  const ConfigNode campaign = ConfigNode::LoadFile(kOnlineCampaign);
+  const dispersions::TrialInputs in =
+      dispersions::ParseDispersionSet(campaign.Child("dispersions"))
+          .Sample(static_cast<std::uint64_t>(campaign.GetInt("seed")), 122,
+                  static_cast<std::uint64_t>(campaign.GetInt("trials")));
+  const TrialSetup setup = Setup(in);
   const TrialOutcome o = FlyClosed(true, setup);
   ASSERT_EQ(o.status, TrialStatus::kOk) << o.failure_reason;
   EXPECT_LT(o.lift_up.range_margin_m, -100e3);  // out of reach: the premise
