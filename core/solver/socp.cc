@@ -192,6 +192,11 @@ struct Solver::Impl {
   // Directions and KKT vectors.
   Eigen::VectorXd dx, dy, dz, ds, sol1, sol2, rhs;
   Eigen::VectorXd ds_prime, wds, tmp1, tmp2, tmp3, ds_aff_scaled, dz_aff_scaled;
+  // The caller's data, unequilibrated, against which an infeasibility
+  // certificate is checked before it is reported, and its workspaces.
+  SparseMatrix A_orig, G_orig;
+  Eigen::VectorXd c_orig, b_orig, h_orig;
+  Eigen::VectorXd cert_n, cert_p, cert_m;
   double setup_time_s = 0.0;
 
   Impl(const Problem& problem, const Settings& s_in) : settings(s_in), cones(problem.cones) {}
@@ -222,6 +227,9 @@ struct Solver::Impl {
     tmp3.setZero(m);
     ds_aff_scaled.setZero(m);
     dz_aff_scaled.setZero(m);
+    cert_n.setZero(n);
+    cert_p.setZero(p);
+    cert_m.setZero(m);
     cones.Allocate(scaling);
   }
 
@@ -230,6 +238,11 @@ struct Solver::Impl {
                 const SparseMatrix& G_in, const Eigen::VectorXd& h_in) {
     std::copy(A_in.valuePtr(), A_in.valuePtr() + A_in.nonZeros(), A.valuePtr());
     std::copy(G_in.valuePtr(), G_in.valuePtr() + G_in.nonZeros(), G.valuePtr());
+    std::copy(A_in.valuePtr(), A_in.valuePtr() + A_in.nonZeros(), A_orig.valuePtr());
+    std::copy(G_in.valuePtr(), G_in.valuePtr() + G_in.nonZeros(), G_orig.valuePtr());
+    c_orig = c_in;
+    b_orig = b_in;
+    h_orig = h_in;
     norm_b = b_in.lpNorm<Eigen::Infinity>();
     norm_h = h_in.lpNorm<Eigen::Infinity>();
     norm_c = c_in.lpNorm<Eigen::Infinity>();
@@ -335,10 +348,16 @@ struct Solver::Impl {
     mt.gap = s.dot(z) / (tau * tau);
     mt.relative_gap = mt.gap / std::max(1.0, std::min(std::abs(mt.primal_objective),
                                                       std::abs(mt.dual_objective)));
-    if (by_hz < 0.0) {
+    // A certificate is only considered when the embedding says so: kappa >
+    // tau (tau -> 0 with kappa > 0 is infeasibility; kappa -> 0 with tau > 0
+    // is optimality). Without this test the normalized residual of a nearly
+    // optimal point of a feasible problem, ||c|| / |objective|, passes for
+    // a certificate when the objective is large (badly scaled problems).
+    const bool infeasible_side = kappa > tau;
+    if (infeasible_side && by_hz < 0.0) {
       mt.primal_infeasibility = ScaledInfNorm(aty_gtz, d, true) / (-by_hz);
     }
-    if (cx < 0.0) {
+    if (infeasible_side && cx < 0.0) {
       double res = 0.0;
       for (int i = 0; i < p; ++i) res = std::max(res, std::abs(ax(i) / ea(i)));
       for (int i = 0; i < m; ++i) res = std::max(res, std::abs((gx(i) + s(i)) / eg(i)));
@@ -449,6 +468,75 @@ struct Solver::Impl {
     return alpha;
   }
 
+  // Checks a certificate in the caller's data, after unscaling, before it is
+  // reported. Primal: (y, z) = (ea o y, eg o z) / t with t = -(b'y + h'z) > 0
+  // must have ||A'y + G'z||_inf <= tolerance, |b'y + h'z + 1| <= tolerance
+  // and z in K up to tolerance * max(1, ||z||_inf). Dual: (x, s) = (d o x,
+  // s / eg) / t with t = -c'x > 0 and ||Ax||_inf, ||Gx + s||_inf, |c'x + 1|
+  // <= tolerance, s in K likewise. The certificate is left in cert_*
+  // (normalized).
+  bool CertificateHolds(bool primal, double tolerance) {
+    double residual = 0.0;
+    double violation = 0.0;
+    double size = 1.0;
+    if (primal) {
+      const double t = -(b.dot(y) + h.dot(z));
+      if (!(t > 0.0)) return false;
+      cert_p = y.cwiseProduct(ea) / t;
+      cert_m = z.cwiseProduct(eg) / t;
+      for (int j = 0; j < n; ++j) {
+        double sum_a = 0.0, sum_g = 0.0;
+        for (SparseMatrix::InnerIterator it(A_orig, j); it; ++it)
+          sum_a += it.value() * cert_p(it.row());
+        for (SparseMatrix::InnerIterator it(G_orig, j); it; ++it)
+          sum_g += it.value() * cert_m(it.row());
+        cert_n(j) = sum_a + sum_g;
+      }
+      residual = std::max(cert_n.lpNorm<Eigen::Infinity>(),
+                          std::abs(b_orig.dot(cert_p) + h_orig.dot(cert_m) + 1.0));
+      violation = std::max(0.0, cones.MinIdentityShift(cert_m));
+      size = std::max(size, cert_m.lpNorm<Eigen::Infinity>());
+    } else {
+      const double t = -c.dot(x);
+      if (!(t > 0.0)) return false;
+      cert_n = x.cwiseProduct(d) / t;
+      cert_m = s.cwiseQuotient(eg) / t;
+      cert_p.setZero();
+      tmp2.setZero();
+      for (int j = 0; j < n; ++j) {
+        const double xj = cert_n(j);
+        for (SparseMatrix::InnerIterator it(A_orig, j); it; ++it)
+          cert_p(it.row()) += it.value() * xj;
+        for (SparseMatrix::InnerIterator it(G_orig, j); it; ++it) tmp2(it.row()) += it.value() * xj;
+      }
+      double gs = 0.0;
+      for (int i = 0; i < m; ++i) gs = std::max(gs, std::abs(tmp2(i) + cert_m(i)));
+      residual = std::max(
+          {p > 0 ? cert_p.lpNorm<Eigen::Infinity>() : 0.0, gs, std::abs(c_orig.dot(cert_n) + 1.0)});
+      violation = std::max(0.0, cones.MinIdentityShift(cert_m));
+      size = std::max(size, cert_m.lpNorm<Eigen::Infinity>());
+    }
+    return std::isfinite(residual) && residual <= tolerance && violation <= tolerance * size;
+  }
+
+  // Whether `status` (from Classify) may be reported: infeasibility
+  // statuses only with a certificate that holds in the caller's data.
+  bool Confirmed(Status status) {
+    const Settings& st = settings;
+    switch (status) {
+      case Status::kPrimalInfeasible:
+        return CertificateHolds(true, st.infeasibility_tolerance);
+      case Status::kPrimalInfeasibleInaccurate:
+        return CertificateHolds(true, st.reduced_infeasibility_tolerance);
+      case Status::kDualInfeasible:
+        return CertificateHolds(false, st.infeasibility_tolerance);
+      case Status::kDualInfeasibleInaccurate:
+        return CertificateHolds(false, st.reduced_infeasibility_tolerance);
+      default:
+        return true;
+    }
+  }
+
   Result Run() {
     const auto start = Clock::now();
     Result result;
@@ -473,7 +561,8 @@ struct Solver::Impl {
                    mt.dual_residual, kappa / tau, sigma, alpha);
       }
       status = Classify(mt, false);
-      if (status != Status::kUnsolved) break;
+      if (status != Status::kUnsolved && Confirmed(status)) break;
+      status = Status::kUnsolved;
       if (iter >= num_iter_limit) {
         status = Status::kMaxIterations;
         break;
@@ -544,7 +633,7 @@ struct Solver::Impl {
     }
     if (status == Status::kMaxIterations || status == Status::kNumericalError) {
       const Status reduced = Classify(mt, true);
-      if (reduced != Status::kUnsolved) status = reduced;
+      if (reduced != Status::kUnsolved && Confirmed(reduced)) status = reduced;
     }
     result.status = status;
     result.iterations = iter;
@@ -600,6 +689,8 @@ Solver::Solver(const Problem& problem, const Settings& settings) {
   im.G = problem.G;
   im.A.makeCompressed();
   im.G.makeCompressed();
+  im.A_orig = im.A;
+  im.G_orig = im.G;
   im.objective_constant = problem.objective_constant;
   im.Allocate();
   SparseMatrix a_in = problem.A;

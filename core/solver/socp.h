@@ -66,8 +66,13 @@ struct Settings {
   // normalized by 1 + the size of the data and iterates) are below
   // feasibility_tolerance and the gap s'z is below absolute_gap_tolerance or
   // s'z / max(1, min(|primal objective|, |dual objective|)) below
-  // relative_gap_tolerance. Infeasibility certificates are accepted when their
-  // normalized residual is below infeasibility_tolerance.
+  // relative_gap_tolerance. An infeasibility certificate is accepted only
+  // when the embedding points to infeasibility (kappa > tau) and its residual
+  // in the caller's data is below infeasibility_tolerance: for a primal
+  // certificate normalized to b'y + h'z = -1, ||A'y + G'z||_inf; for a dual
+  // one normalized to c'x = -1, max(||Ax||_inf, ||Gx + s||_inf). It is
+  // checked again in the caller's data, after unscaling, before it is
+  // reported.
   double feasibility_tolerance = 1e-8;
   double absolute_gap_tolerance = 1e-8;
   double relative_gap_tolerance = 1e-8;
@@ -156,7 +161,7 @@ struct Result {
   double dual_residual = 0.0;    // normalized, see Settings
   double gap = 0.0;              // s'z
   double relative_gap = 0.0;
-  double infeasibility_residual = 0.0;  // normalized residual of the certificate, if any
+  double infeasibility_residual = 0.0;  // residual of the certificate (see Settings)
   int iterations = 0;
   int regularized_pivots = 0;  // dynamic regularizations over the whole solve
   double setup_time_s = 0.0;   // construction or last UpdateData

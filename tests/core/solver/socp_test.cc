@@ -304,6 +304,128 @@ TEST(SocpSolver, IterationLimitIsReported) {
   EXPECT_EQ(r.iterations, 2);
 }
 
+// minimize sum(x) subject to x_i >= 1e5 (i < 3), x_3 + x_4 = 2e5 with
+// x_3, x_4 >= 0: optimum 5e5, while ||c||_inf / |objective| = 2e-6 is far
+// below the reduced infeasibility tolerance. Any positive z then made
+// -(A'y + G'z) / (b'y + h'z) look like a primal infeasibility certificate, and
+// a solve stopped early reported this feasible problem
+// "primal_infeasible_inaccurate". Interrupted at every iteration count, it
+// must never claim infeasibility; run to the end it is optimal.
+Problem LargeObjectiveLp() {
+  Problem pr;
+  pr.c = Eigen::VectorXd::Ones(5);
+  Eigen::MatrixXd A(1, 5);
+  A << 0, 0, 0, 1, 1;
+  pr.A = Dense(A);
+  pr.b = Eigen::VectorXd::Constant(1, 2e5);
+  pr.G = Dense(-Eigen::MatrixXd::Identity(5, 5));
+  pr.h = Eigen::VectorXd::Zero(5);
+  pr.h.head(3).setConstant(-1e5);
+  pr.cones.nonnegative = 5;
+  return pr;
+}
+
+TEST(SocpSolver, FeasibleProblemsStoppedEarlyNeverClaimInfeasibility) {
+  const Problem pr = LargeObjectiveLp();
+  const Result full = Solve(pr);
+  ASSERT_EQ(full.status, Status::kOptimal) << ToString(full.status);
+  EXPECT_NEAR(full.objective, 5e5, 1e-8 * 5e5);
+  for (int limit = 0; limit < full.iterations; ++limit) {
+    Settings st;
+    st.max_iterations = limit;
+    const Result r = Solve(pr, st);
+    EXPECT_TRUE(r.status == Status::kMaxIterations || r.status == Status::kOptimalInaccurate)
+        << "limit " << limit << ": " << ToString(r.status);
+  }
+}
+
+// The same for a badly scaled suite problem whose objective is large
+// (HS118, 664.8, with rows and columns rescaled).
+TEST(SocpSolver, BadlyScaledSuiteProblemStoppedEarlyNeverClaimsInfeasibility) {
+  const StandardFormProgram program =
+      ToStandardForm(ReadCbfFile(CORRIDOR_SHARED_DIR "/socp-suite/mm-HS118.cbf"));
+  const Problem scaled = testing::Rescaled(program.problem, 4.0, 3);
+  for (int limit = 0; limit < 12; ++limit) {
+    Settings st;
+    st.max_iterations = limit;
+    const Result r = Solve(scaled, st);
+    EXPECT_NE(r.status, Status::kPrimalInfeasibleInaccurate) << "limit " << limit;
+    EXPECT_NE(r.status, Status::kDualInfeasibleInaccurate) << "limit " << limit;
+    EXPECT_NE(r.status, Status::kPrimalInfeasible) << "limit " << limit;
+    EXPECT_NE(r.status, Status::kDualInfeasible) << "limit " << limit;
+  }
+}
+
+// Infeasible problems rescaled by 1e-4..1e4 still end with a certificate,
+// and whatever certificate is reported holds in the rescaled data the caller
+// gave at the tolerance of its status (the full one, or the reduced one for
+// the "_inaccurate" status: with entries spanning 16 orders of magnitude an
+// absolute residual of 1e-8 is not always reachable in floating point).
+TEST(SocpSolver, BadlyScaledInfeasibleProblemsGiveACertificate) {
+  const Settings defaults;
+  unsigned seed = 700;
+  int exact = 0;
+  for (const auto& rc : RandomCases()) {
+    const Problem pr = testing::Rescaled(
+        RandomPrimalInfeasible(rc.n, std::max(rc.p, 1), rc.cones, seed), 4.0, seed);
+    ++seed;
+    const Result r = Solve(pr);
+    ASSERT_TRUE(r.status == Status::kPrimalInfeasible ||
+                r.status == Status::kPrimalInfeasibleInaccurate)
+        << "n=" << rc.n << " got " << ToString(r.status);
+    const double tol = r.status == Status::kPrimalInfeasible
+                           ? defaults.infeasibility_tolerance
+                           : defaults.reduced_infeasibility_tolerance;
+    exact += r.status == Status::kPrimalInfeasible;
+    EXPECT_NEAR(pr.b.dot(r.y) + pr.h.dot(r.z), -1.0, 1e-9);
+    EXPECT_LE((pr.A.transpose() * r.y + pr.G.transpose() * r.z).lpNorm<Eigen::Infinity>(), tol);
+    EXPECT_LE(ConeViolation(pr.cones, r.z), tol * (1.0 + r.z.lpNorm<Eigen::Infinity>()));
+    const Problem dual =
+        testing::Rescaled(RandomDualInfeasible(rc.n, rc.p, rc.cones, seed), 4.0, seed);
+    ++seed;
+    const Result rd = Solve(dual);
+    ASSERT_TRUE(rd.status == Status::kDualInfeasible ||
+                rd.status == Status::kDualInfeasibleInaccurate)
+        << "n=" << rc.n << " got " << ToString(rd.status);
+    const double dtol = rd.status == Status::kDualInfeasible
+                            ? defaults.infeasibility_tolerance
+                            : defaults.reduced_infeasibility_tolerance;
+    exact += rd.status == Status::kDualInfeasible;
+    EXPECT_NEAR(dual.c.dot(rd.x), -1.0, 1e-9);
+    EXPECT_LE((dual.A * rd.x).lpNorm<Eigen::Infinity>(), dtol);
+    EXPECT_LE((dual.G * rd.x + rd.s).lpNorm<Eigen::Infinity>(), dtol);
+    EXPECT_LE(ConeViolation(dual.cones, rd.s), dtol * (1.0 + rd.s.lpNorm<Eigen::Infinity>()));
+  }
+  EXPECT_GE(exact, 5);  // most reach the full tolerance
+}
+
+// "optimal_inaccurate" exactly when a solve stopped early meets the reduced
+// tolerances: its reported residuals and gap are then within them, and a
+// stop that does not meet them stays "max_iterations".
+TEST(SocpSolver, InaccurateStatusExactlyWhenReducedTolerancesHold) {
+  const KnownSolution k = RandomFeasible(20, 3, Cones{6, {4, 4}}, 5, 6);
+  const Settings defaults;
+  const Result full = Solve(k.problem);
+  ASSERT_EQ(full.status, Status::kOptimal);
+  int inaccurate = 0;
+  for (int limit = 0; limit < full.iterations; ++limit) {
+    Settings st;
+    st.max_iterations = limit;
+    const Result r = Solve(k.problem, st);
+    const bool reduced_hold = r.primal_residual <= defaults.reduced_feasibility_tolerance &&
+                              r.dual_residual <= defaults.reduced_feasibility_tolerance &&
+                              (r.gap <= defaults.reduced_absolute_gap_tolerance ||
+                               r.relative_gap <= defaults.reduced_relative_gap_tolerance);
+    EXPECT_EQ(r.status, reduced_hold ? Status::kOptimalInaccurate : Status::kMaxIterations)
+        << "limit " << limit;
+    if (reduced_hold) {
+      ++inaccurate;
+      EXPECT_NEAR(r.objective, k.optimal_value, 1e-3 * (1.0 + std::abs(k.optimal_value)));
+    }
+  }
+  EXPECT_GE(inaccurate, 1);  // the sequence passes through the reduced band
+}
+
 TEST(SocpSettings, ValidateNamesTheBadSetting) {
   auto expect_bad = [](Settings st, const std::string& name) {
     try {
@@ -449,6 +571,56 @@ TEST_P(TrackingQcqp, SolvesOptimalInFewIterations) {
 INSTANTIATE_TEST_SUITE_P(Tracking, TrackingQcqp,
                          ::testing::Values(TrackingCase{"tracking_t01280.0.cbf", 0.0094165892},
                                            TrackingCase{"tracking_t01360.0.cbf", 0.0076477444003}));
+
+}  // namespace
+}  // namespace corridor::socp
+
+namespace corridor::socp {
+namespace {
+
+// Suite problems with rows and columns rescaled by factors in 1e-4..1e4
+// (testing::Rescaled): the optimal value is the suite's reference value, and
+// the solver must still reach it with status "optimal" and residuals at
+// tolerance in the caller's (rescaled) data.
+struct ScaledCase {
+  const char* file;
+  double reference;
+  double relative_tolerance;
+  unsigned seed;
+};
+
+class BadlyScaledSuite : public ::testing::TestWithParam<ScaledCase> {};
+
+TEST_P(BadlyScaledSuite, ReachesTheReferenceValue) {
+  const ScaledCase& c = GetParam();
+  const std::string path = std::string(CORRIDOR_SHARED_DIR "/socp-suite/") + c.file;
+  const StandardFormProgram program = ToStandardForm(ReadCbfFile(path));
+  const Problem scaled = testing::Rescaled(program.problem, 4.0, c.seed);
+  const Result r = Solve(scaled);
+  ASSERT_EQ(r.status, Status::kOptimal) << c.file << ": " << ToString(r.status);
+  EXPECT_NEAR(program.objective_sign * r.objective, c.reference,
+              c.relative_tolerance * std::abs(c.reference))
+      << c.file;
+  EXPECT_LE(r.primal_residual, 1e-8);
+  EXPECT_LE(r.dual_residual, 1e-8);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedSuite, BadlyScaledSuite,
+                         ::testing::Values(ScaledCase{"mm-HS21.cbf", -99.96, 1e-6, 1},
+                                           ScaledCase{"mm-HS35.cbf", 0.1111111, 1e-6, 2},
+                                           ScaledCase{"mm-HS118.cbf", 664.82045, 1e-6, 3},
+                                           ScaledCase{"mm-QAFIRO.cbf", -1.5907818, 1e-6, 4},
+                                           ScaledCase{"mm-QPCBLEND.cbf", -0.0078425, 1e-5, 5},
+                                           ScaledCase{"mm-DUAL1.cbf", 0.0350130, 2e-6, 6},
+                                           ScaledCase{"dimacs-nql30.cbf", -0.9460, 6e-5, 7}),
+                         [](const ::testing::TestParamInfo<ScaledCase>& param_info) {
+                           std::string name = param_info.param.file;
+                           name = name.substr(0, name.size() - 4);
+                           for (char& ch : name) {
+                             if (ch == '-') ch = '_';
+                           }
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace corridor::socp

@@ -186,4 +186,36 @@ inline double ConeViolation(const Cones& cones, const Eigen::VectorXd& v) {
   return worst;
 }
 
+// The same problem with its variables and constraint rows rescaled by factors
+// 10^u, u uniform in [-log10_range, log10_range]: x = D x' (c' = D c, A' = A D,
+// G' = G D) and rows multiplied by positive factors (one factor per
+// second-order cone, so that the cone is kept; b and h with them). The
+// optimal value is unchanged and x' = D^{-1} x maps the solutions onto each
+// other; the numbers the solver sees span up to 10^(4 log10_range) more
+// orders of magnitude than the original's.
+inline Problem Rescaled(const Problem& original, double log10_range, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> exponent(-log10_range, log10_range);
+  auto factor = [&]() { return std::pow(10.0, exponent(rng)); };
+  const auto n = original.c.size();
+  Eigen::VectorXd col(n), row_a(original.A.rows()), row_g(original.G.rows());
+  for (Eigen::Index j = 0; j < n; ++j) col(j) = factor();
+  for (Eigen::Index i = 0; i < row_a.size(); ++i) row_a(i) = factor();
+  for (int i = 0; i < original.cones.nonnegative; ++i) row_g(i) = factor();
+  int o = original.cones.nonnegative;
+  for (const int q : original.cones.second_order) {
+    row_g.segment(o, q).setConstant(factor());
+    o += q;
+  }
+  Problem p = original;
+  p.c = original.c.cwiseProduct(col);
+  p.A = row_a.asDiagonal() * original.A * col.asDiagonal();
+  p.G = row_g.asDiagonal() * original.G * col.asDiagonal();
+  p.A.makeCompressed();
+  p.G.makeCompressed();
+  p.b = original.b.cwiseProduct(row_a);
+  p.h = original.h.cwiseProduct(row_g);
+  return p;
+}
+
 }  // namespace corridor::socp::testing
