@@ -426,6 +426,25 @@ TEST(SocpSolver, InaccurateStatusExactlyWhenReducedTolerancesHold) {
   EXPECT_GE(inaccurate, 1);  // the sequence passes through the reduced band
 }
 
+// Finite data whose products overflow (c'x with c = 1e300 and x of order
+// 1e300): the solve cannot make progress and ends "numerical_error", not
+// "optimal" or a certificate, and does not throw. (The problems of the
+// tests above, all well posed, never end "numerical_error".)
+TEST(SocpSolver, OverflowingDataEndsNumericalError) {
+  for (const double big : {1e200, 1e300}) {
+    Problem pr;
+    pr.c = Eigen::VectorXd::Constant(2, big);
+    pr.A = Dense(Eigen::MatrixXd::Ones(1, 2));
+    pr.b = Eigen::VectorXd::Constant(1, big);
+    pr.G = Dense(-Eigen::MatrixXd::Identity(2, 2));
+    pr.h = Eigen::VectorXd::Zero(2);
+    pr.cones.nonnegative = 2;
+    Result r;
+    EXPECT_NO_THROW(r = Solve(pr));
+    EXPECT_EQ(r.status, Status::kNumericalError) << big << ": " << ToString(r.status);
+  }
+}
+
 TEST(SocpSettings, ValidateNamesTheBadSetting) {
   auto expect_bad = [](Settings st, const std::string& name) {
     try {
