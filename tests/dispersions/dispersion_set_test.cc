@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <numeric>
 #include <random>
 #include <string>
@@ -426,6 +427,121 @@ TEST(DispersionSet, BuildersRejectMisuse) {
   EXPECT_THROW(set.AddScalar("cd", ScalarDistribution::Normal(0.0, 20.0), SpreadUnit::kPercent),
                ApiError);
 }
+
+namespace independence {
+
+// Pearson correlation of two equally long samples.
+double Correlation(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size());
+  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n;
+  const double my = std::accumulate(y.begin(), y.end(), 0.0) / n;
+  double sxy = 0.0, sxx = 0.0, syy = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) * (x[i] - mx);
+    syy += (y[i] - my) * (y[i] - my);
+  }
+  return sxy / std::sqrt(sxx * syy);
+}
+
+// The quartile (0..3) of each value by its rank in the sample, so that each
+// marginal fills its four bins equally whatever its distribution.
+std::vector<int> RankQuartiles(const std::vector<double>& x) {
+  std::vector<std::size_t> order(x.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
+  std::vector<int> q(x.size());
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    q[order[r]] = static_cast<int>(4 * r / order.size());
+  }
+  return q;
+}
+
+// Pearson's chi-square statistic of the 4 x 4 contingency table of the
+// rank quartiles of x and y against independence (15 degrees of freedom).
+// It also catches dependence a correlation misses (y = |x|, y = frac(2x)).
+double ContingencyChiSquare(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::vector<int> qx = RankQuartiles(x);
+  const std::vector<int> qy = RankQuartiles(y);
+  double count[4][4] = {};
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    count[qx[i]][qy[i]] += 1.0;
+  }
+  const double expected = static_cast<double>(x.size()) / 16.0;
+  double chi2 = 0.0;
+  for (const auto& row : count) {
+    for (const double c : row) chi2 += (c - expected) * (c - expected) / expected;
+  }
+  return chi2;
+}
+
+// Every pair of parameters of one trial is independent across the trials:
+// |r| sqrt(N) below 4.42 (the two-sided 1e-5 normal quantile, r being
+// asymptotically N(0, 1/N) under independence) and the contingency
+// chi-square below 50.49 (the 1 - 1e-5 quantile of chi-square with 15
+// degrees of freedom, scipy.stats.chi2.ppf). With the fixed seed the test is
+// deterministic; the thresholds say how unlikely a false alarm would be.
+void ExpectPairwiseIndependent(const std::map<std::string, std::vector<double>>& columns,
+                               const std::string& what) {
+  ASSERT_GE(columns.size(), 2u) << what;
+  const double n = static_cast<double>(columns.begin()->second.size());
+  for (auto a = columns.begin(); a != columns.end(); ++a) {
+    for (auto b = std::next(a); b != columns.end(); ++b) {
+      const double r = Correlation(a->second, b->second);
+      EXPECT_LT(std::abs(r) * std::sqrt(n), 4.42)
+          << what << ": " << a->first << " vs " << b->first << " r = " << r;
+      EXPECT_LT(ContingencyChiSquare(a->second, b->second), 50.49)
+          << what << ": " << a->first << " vs " << b->first;
+    }
+  }
+}
+
+TEST(DispersionSet, ParametersOfOneTrialAreMutuallyIndependent) {
+  constexpr std::uint64_t kN = 4000;
+  for (const SamplingMethod method :
+       {SamplingMethod::kPseudoRandom, SamplingMethod::kLatinHypercube, SamplingMethod::kSobol}) {
+    const DispersionSet set = Table61(method);
+    std::map<std::string, std::vector<double>> columns;
+    for (std::uint64_t k = 0; k < kN; ++k) {
+      for (const auto& [name, value] : set.Sample(2026, k, kN).values) {
+        columns[name].push_back(value);
+      }
+    }
+    EXPECT_EQ(columns.size(), 9u);  // every Table 6.1 parameter is dispersed
+    ExpectPairwiseIndependent(columns, SamplingMethodName(method));
+  }
+}
+
+TEST(DispersionSet, ScalarsGroupsProfileBiasAndNavigationErrorsAreIndependent) {
+  // The documented example mixes sampler dimensions (scalars, the profile
+  // bias), a multivariate group with its own stream and per-cycle navigation
+  // errors; the group's members are correlated by design, so its off-diagonal
+  // is set to zero here.
+  std::string text = kExample;
+  const std::string cov = "[[100, 0.4], [0.4, 0.0025]]";
+  text.replace(text.find(cov), cov.size(), "[[100, 0], [0, 0.0025]]");
+  text += "  navigation_speed_m_s: {distribution: uniform, min: -3, max: 3}\n";
+  for (const SamplingMethod method : {SamplingMethod::kPseudoRandom, SamplingMethod::kSobol}) {
+    DispersionSet set = Parse(text);
+    set.SetSamplingMethod(method);
+    constexpr std::uint64_t kN = 4000;
+    std::map<std::string, std::vector<double>> columns;
+    for (std::uint64_t k = 0; k < kN; ++k) {
+      const TrialInputs in = set.Sample(99, k, kN);
+      for (const auto& [name, value] : in.values) {
+        if (name == "initial_heading_deg") continue;  // fixed
+        columns[name].push_back(value);
+      }
+      columns["navigation_altitude_m@0"].push_back(in.NavigationError(0).altitude_m);
+      columns["navigation_altitude_m@1"].push_back(in.NavigationError(1).altitude_m);
+      columns["navigation_speed_m_s@0"].push_back(in.NavigationError(0).speed_m_s);
+    }
+    EXPECT_EQ(columns.size(), 10u);
+    ExpectPairwiseIndependent(columns, SamplingMethodName(method));
+  }
+}
+
+}  // namespace independence
 
 }  // namespace
 }  // namespace corridor::dispersions
