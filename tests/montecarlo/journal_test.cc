@@ -209,6 +209,7 @@ TEST(JournalIntegrity, ResumeAfterATornOrCorruptTailGivesTheUninterruptedStore) 
     const RunResult r = RunCampaign(c, again);
     EXPECT_TRUE(r.complete);
     EXPECT_EQ(r.trials_flown, 20 - (corrupt ? stored - 3 : stored)) << store;
+    EXPECT_EQ(r.failed, 0);  // every trial of this campaign flies to the final time
     EXPECT_FALSE(fs::exists(journal));
     ExpectSameStore(dir / "full.h5", store);
   }

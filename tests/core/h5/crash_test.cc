@@ -6,11 +6,13 @@
 // while it waits, reopens the file and checks that every flushed row reads
 // back exactly. That is the contract File::Flush documents.
 //
-// DISABLED_KillAtRandomMoments is a measurement, not a check: it kills the
-// child at random moments, including in the middle of H5Fflush, and prints how
-// often the file came back intact. Run it by hand with
-//   test_core_h5 --gtest_also_run_disabled_tests --gtest_filter='*KillAtRandom*'
-// (CORRIDOR_H5_KILL_TRIALS sets the number of kills per format, default 100).
+// KilledAtRandomMoments kills a child that appends and flushes in a loop at
+// random moments. A kill between two flushes must leave every flushed row
+// intact (the File::Flush contract); a kill inside H5Fflush may damage the
+// file (h5.h), so those are counted and printed, not checked. Flushes are
+// short, so few kills land inside one; raise CORRIDOR_H5_KILL_TRIALS (kills
+// per format, default 12) to measure that case:
+//   CORRIDOR_H5_KILL_TRIALS=300 test_core_h5 --gtest_filter='*KillAtRandom*'
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -287,7 +289,7 @@ print('h5py read', flushed, 'flushed rows')
 }
 
 // ---------------------------------------------------------------------------
-// Measurement: kills at random moments.
+// Kills at random moments.
 // ---------------------------------------------------------------------------
 
 // Outcome of one kill, as seen by a reader of the file afterwards.
@@ -332,8 +334,8 @@ Outcome Inspect(const std::string& path, bool swmr, std::int64_t flushed) {
   }
 }
 
-TEST(H5Crash, DISABLED_KillAtRandomMoments) {
-  int trials = 100;
+TEST(H5Crash, KilledAtRandomMomentsBetweenFlushesKeepsEveryFlushedRow) {
+  int trials = 12;
   if (const char* env = std::getenv("CORRIDOR_H5_KILL_TRIALS")) trials = std::atoi(env);
   TempDir dir;
   const std::string path = dir.File("random_kill.h5");
@@ -368,7 +370,7 @@ TEST(H5Crash, DISABLED_KillAtRandomMoments) {
           ::_exit(3);
         }
       }
-      const int delay_us = std::uniform_int_distribution<int>(2000, 250000)(random);
+      const int delay_us = std::uniform_int_distribution<int>(2000, 60000)(random);
       std::this_thread::sleep_for(std::chrono::microseconds(delay_us));
       ::kill(child, SIGKILL);
       const bool in_flush = shared[0] != 0;
@@ -384,6 +386,9 @@ TEST(H5Crash, DISABLED_KillAtRandomMoments) {
     std::cout << (swmr ? "V110+SWMR" : "V18") << ": killed outside H5Fflush " << intact[0]
               << " intact / " << damaged[0] << " damaged; killed inside H5Fflush " << intact[1]
               << " intact / " << damaged[1] << " damaged\n";
+    EXPECT_EQ(damaged[0], 0) << (swmr ? "V110+SWMR" : "V18")
+                             << ": a kill between two flushes damaged flushed rows";
+    EXPECT_GT(intact[0] + damaged[0], 0) << "no kill landed between two flushes";
   }
   ::munmap(const_cast<std::int64_t*>(shared), 4096);
 }

@@ -4,6 +4,8 @@
 #include "core/h5/h5.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -456,10 +458,37 @@ TEST(H5File, SwmrWriteAllowsAppendsOnly) {
 }
 
 TEST(H5File, SyncWritesToStableStorage) {
+  // A power loss cannot be simulated here; what can be checked is that
+  // Sync() leaves on disk a complete file holding everything written so far
+  // (it flushes before the fsync): a writer that dies right after Sync(),
+  // without closing or destroying anything, leaves its rows readable.
   TempDir dir;
-  File file = File::Create(dir.File("sync.h5"));
-  file.CreateExtendible<double>("x").Append(std::vector<double>{1.0});
-  EXPECT_NO_THROW(file.Sync());
+  const std::string path = dir.File("sync.h5");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    int code = 0;
+    try {
+      File file = File::Create(path);
+      file.CreateExtendible<double>("x").Append(std::vector<double>{1.0, 2.5});
+      file.SetAttribute("rows", std::int64_t{2});
+      file.Sync();
+    } catch (...) {
+      code = 3;
+    }
+    ::_exit(code);  // no destructor runs: nothing is flushed or closed after Sync()
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  ASSERT_EQ(WEXITSTATUS(status), 0) << "Sync() threw in the writer";
+  const File file = File::Open(path);
+  EXPECT_EQ(file.ReadDataset<double>("x"), (std::vector<double>{1.0, 2.5}));
+  EXPECT_EQ(file.GetAttribute<std::int64_t>("rows"), 2);
+  // Sync on a closed file is a programming error.
+  File closed = File::Create(dir.File("closed.h5"));
+  closed.Close();
+  EXPECT_THROW(closed.Sync(), ApiError);
 }
 
 // ---------------------------------------------------------------------------
