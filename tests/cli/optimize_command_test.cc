@@ -39,6 +39,26 @@ constexpr double kBankRateLimit_deg_s = 10.0;
 // 1520 kW/m^2 heat-rate limit).
 constexpr double kMaxFinalSpeed_m_s = 947.7;
 
+// The convergence tolerance of the line-search and trust-region algorithms
+// (Wang 2018, Eq. 5.81: 200 m, 0.1 deg in the angles, 1 m/s, 1 deg in bank)
+// and of the basic algorithm (the tolerance that Table 5.2's last iteration
+// meets: 100 m, 0.05 deg, 1 m/s, 1 deg in bank), per state.
+const std::map<std::string, double> kLineSearchTolerance = {
+    {"altitude_m", 200.0},    {"longitude_deg", 0.1}, {"latitude_deg", 0.1}, {"speed_m_s", 1.0},
+    {"flight_path_deg", 0.1}, {"heading_deg", 0.1},   {"bank_deg", 1.0}};
+const std::map<std::string, double> kBasicTolerance = {
+    {"altitude_m", 100.0},     {"longitude_deg", 0.05}, {"latitude_deg", 0.05}, {"speed_m_s", 1.0},
+    {"flight_path_deg", 0.05}, {"heading_deg", 0.05},   {"bank_deg", 1.0}};
+
+// Every state's change in `max_change` is within its tolerance.
+void ExpectWithinTolerance(const nlohmann::json& max_change,
+                           const std::map<std::string, double>& tolerance) {
+  for (const auto& [state, tol] : tolerance) {
+    ASSERT_TRUE(max_change.contains(state)) << state;
+    EXPECT_LE(max_change[state].get<double>(), tol) << state;
+  }
+}
+
 const std::vector<std::string>& StateNames() {
   static const std::vector<std::string> names = {"altitude_m", "longitude_deg",   "latitude_deg",
                                                  "speed_m_s",  "flight_path_deg", "heading_deg",
@@ -159,9 +179,9 @@ TEST_F(OptimizeCommand, HistoryHasOneEntryPerIteration) {
   // The reported objective is the last iterate's.
   const double last = history.back()["objective"].get<double>();
   EXPECT_NEAR(json_["objective"]["value"].get<double>(), last, 1e-9 * std::abs(last));
-  // Converged: the last changes are small next to the first.
-  EXPECT_LT(history.back()["max_change"]["altitude_m"].get<double>(),
-            0.01 * history.front()["max_change"]["altitude_m"].get<double>());
+  // Converged in the sense of Table 5.2: the last iteration changed every
+  // state by no more than its tolerance.
+  ExpectWithinTolerance(history.back()["max_change"], kLineSearchTolerance);
 }
 
 // "final" is the CVODE plant flying the optimal bank history: close to the
@@ -243,6 +263,7 @@ TEST(OptimizeSettings, DefaultsFromTheMissionAndExportedSubproblems) {
   EXPECT_LT(value, kMaxFinalSpeed_m_s - 100.0);
   ASSERT_TRUE(j["history"].is_array());
   EXPECT_EQ(j["history"].size(), j["iterations"].get<std::size_t>());
+  ExpectWithinTolerance(j["history"].back()["max_change"], kBasicTolerance);
 
   // One subproblem per iteration at least (widened retries add more).
   const int iterations = j["iterations"].get<int>();

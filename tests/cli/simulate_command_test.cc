@@ -12,6 +12,10 @@
 #include <vector>
 
 #include "core/h5/h5.h"
+#include "core/mission/mission.h"
+#include "core/models/entry_dynamics.h"
+#include "core/plant/bank_command.h"
+#include "core/plant/plant.h"
 #include "tests/cli/cli_test_util.h"
 
 namespace corridor::cli::test {
@@ -69,21 +73,35 @@ TEST(SimulateCommand, JsonHasTheContractKeys) {
   EXPECT_LE(j["timing"]["solver_s"].get<double>(), j["timing"]["total_s"].get<double>());
 }
 
-TEST(SimulateCommand, JsonValuesArePhysical) {
+TEST(SimulateCommand, JsonValuesAreThePlantsFlight) {
   const nlohmann::json j = SimulateJson(30.0);
   ASSERT_TRUE(j.is_object());
-  // Still flying, slower than at entry, well inside the atmosphere.
-  EXPECT_GT(Final(j, "altitude_m"), 0.0);
-  EXPECT_LT(Final(j, "altitude_m"), kEntryAltitude_m);
-  EXPECT_GT(Final(j, "speed_m_s"), 0.0);
-  EXPECT_LT(Final(j, "speed_m_s"), kEntrySpeed_m_s);
-  EXPECT_LT(Final(j, "flight_path_deg"), 0.0);
-  EXPECT_GT(Final(j, "latitude_deg"), 0.0);  // launched due north
-  EXPECT_GT(Peak(j, "heat_rate_W_m2"), 0.0);
-  EXPECT_GT(Peak(j, "dynamic_pressure_Pa"), 0.0);
-  EXPECT_GT(Peak(j, "normal_load_g"), 0.0);
-  EXPECT_LT(Peak(j, "normal_load_g"), 10.0);
-  EXPECT_GT(j["heat_load_J_m2"].get<double>(), 0.0);
+  // Reference: the same mission flown in this process by the CVODE plant
+  // (tested against an independent Runge-Kutta integration in
+  // tests/core/plant) under the same constant bank. The command adds nothing
+  // but the summary, and JSON prints doubles so that they read back exactly,
+  // so every reported value equals the plant's bit for bit.
+  const mission::Mission m = mission::LoadMission(MissionPath());
+  const models::EntryModel model(m.model);
+  const plant::FlightSummary f =
+      plant::Fly(model, {}, m.plant, m.entry, plant::BankCommand::Constant(30.0), m.flight_time_s);
+  ASSERT_TRUE(f.ok()) << f.message;
+  EXPECT_EQ(Final(j, "time_s"), f.final_state.time_s);
+  EXPECT_EQ(Final(j, "altitude_m"), f.final_state.altitude_m);
+  EXPECT_EQ(Final(j, "longitude_deg"), f.final_state.longitude_deg);
+  EXPECT_EQ(Final(j, "latitude_deg"), f.final_state.latitude_deg);
+  EXPECT_EQ(Final(j, "speed_m_s"), f.final_state.speed_m_s);
+  EXPECT_EQ(Final(j, "flight_path_deg"), f.final_state.flight_path_deg);
+  EXPECT_EQ(Final(j, "heading_deg"), f.final_state.heading_deg);
+  EXPECT_EQ(Peak(j, "heat_rate_W_m2"), f.heat_rate_W_m2.value);
+  EXPECT_EQ(Peak(j, "dynamic_pressure_Pa"), f.dynamic_pressure_Pa.value);
+  EXPECT_EQ(Peak(j, "normal_load_g"), f.normal_load_g.value);
+  EXPECT_EQ(j["heat_load_J_m2"].get<double>(), f.heat_load_J_m2);
+  // The margins are 1 - peak / limit with the mission's limits.
+  EXPECT_DOUBLE_EQ(j["margins"]["heat_rate"].get<double>(),
+                   1.0 - f.heat_rate_W_m2.value / m.limits.heat_rate_W_m2);
+  EXPECT_DOUBLE_EQ(j["margins"]["normal_load"].get<double>(),
+                   1.0 - f.normal_load_g.value / m.limits.normal_load_g);
   // The heat load is at most peak heat rate x flight time.
   EXPECT_LT(j["heat_load_J_m2"].get<double>(), Peak(j, "heat_rate_W_m2") * kFlightTime_s);
   // The miss distance is the great-circle distance from the final position to
