@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/h5/h5.h"
 #include "montecarlo/record.h"
 #include "montecarlo/runner.h"
 #include "montecarlo/store.h"
@@ -185,6 +186,12 @@ TEST(JournalIntegrity, ResumeAfterATornOrCorruptTailGivesTheUninterruptedStore) 
     const std::int64_t stored = RunUntil(c, store, 8);
     ASSERT_GE(stored, 8);
     ASSERT_LT(stored, 20);
+    // The store of the stopped run says how many rows it holds, and holds them.
+    {
+      const h5::File f = h5::File::Open(store);
+      EXPECT_EQ(f.GetAttribute<std::int64_t>("trials_stored"), stored);
+      EXPECT_EQ(f.OpenDataset("/trials/trial_index").Rows(), static_cast<std::uint64_t>(stored));
+    }
     const std::vector<std::uint64_t> ends = FrameEnds(journal);
     ASSERT_EQ(ends.size(), static_cast<std::size_t>(stored) + 1);
     std::string bytes = ReadFile(journal);
@@ -212,6 +219,7 @@ TEST(JournalIntegrity, ResumeAfterATornOrCorruptTailGivesTheUninterruptedStore) 
     EXPECT_EQ(r.failed, 0);  // every trial of this campaign flies to the final time
     EXPECT_FALSE(fs::exists(journal));
     ExpectSameStore(dir / "full.h5", store);
+    EXPECT_EQ(h5::File::Open(store).GetAttribute<std::int64_t>("trials_stored"), 20);
   }
 }
 
