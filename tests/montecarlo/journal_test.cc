@@ -213,7 +213,12 @@ TEST(JournalIntegrity, ResumeAfterATornOrCorruptTailGivesTheUninterruptedStore) 
     }
     RunOptions again = Options(store, 2);
     again.resume = true;
+    again.progress = true;  // the last progress line counts the resumed trials' failures too
+    ::testing::internal::CaptureStderr();
     const RunResult r = RunCampaign(c, again);
+    const std::string progress = ::testing::internal::GetCapturedStderr();
+    EXPECT_NE(progress.find("corridor run: 20/20 trials (100 %)"), std::string::npos) << progress;
+    EXPECT_EQ(progress.substr(progress.rfind("failures ")), "failures 0\n") << progress;
     EXPECT_TRUE(r.complete);
     EXPECT_EQ(r.trials_flown, 20 - (corrupt ? stored - 3 : stored)) << store;
     EXPECT_EQ(r.failed, 0);  // every trial of this campaign flies to the final time
