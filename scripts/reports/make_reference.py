@@ -339,6 +339,116 @@ def histograms():
     w.close()
 
 
+def src(y, x, ranks):
+    """Standardized (rank-)regression coefficients and R^2 by numpy.linalg.lstsq."""
+    ok = np.isfinite(y) & np.all(np.isfinite(x), axis=1)
+    y, x = y[ok], x[ok]
+    if ranks:
+        y = stats.rankdata(y)
+        x = np.column_stack([stats.rankdata(c) for c in x.T])
+    a = np.column_stack([np.ones(len(y)), x])
+    coef, _, _, _ = np.linalg.lstsq(a, y, rcond=None)
+    fitted = a @ coef
+    r2 = 1.0 - np.sum((y - fitted) ** 2) / np.sum((y - y.mean()) ** 2)
+    return coef[1:] * x.std(ddof=1, axis=0) / y.std(ddof=1), r2, len(y)
+
+
+def mardia(x, y):
+    """Mardia's bivariate skewness and kurtosis tests from their textbook formulas."""
+    p = np.column_stack([x, y])
+    p = p[np.all(np.isfinite(p), axis=1)]
+    n = len(p)
+    u = p - p.mean(axis=0)
+    s = u.T @ u / n
+    d = u @ np.linalg.inv(s) @ u.T
+    b1 = np.sum(d ** 3) / n ** 2
+    b2 = np.sum(np.diag(d) ** 2) / n
+    a = n * b1 / 6.0
+    z = (b2 - 8.0) / math.sqrt(64.0 / n)
+    return [b1, a, stats.chi2.sf(a, 4), b2, z, 2 * stats.norm.sf(abs(z))]
+
+
+def sensitivity():
+    w = Writer("sensitivity.csv", "standardized (rank) regression: numpy.linalg.lstsq with an "
+               "intercept, slopes times std(x)/std(y), scipy.stats.rankdata for ranks; Monte "
+               "Carlo filtering: scipy.stats.ks_2samp(held, broke); containment radii: "
+               "numpy.percentile(hypot(x, y)); Mardia: textbook formulas with "
+               "scipy.stats.chi2.sf(df=4) and scipy.stats.norm.sf")
+    rng = np.random.default_rng(11)
+    # Regression: a linear response with noise, a nonlinear monotone one, NaN
+    # rows, and a case with a constant input.
+    n = 300
+    x = rng.normal(0, 1, (n, 4)) * np.array([1.0, 3.0, 0.2, 10.0]) + np.array([0, 5, 1, -2])
+    y_lin = 2.0 * x[:, 0] - 0.5 * x[:, 1] + 4.0 * x[:, 2] + 0.0 * x[:, 3] + rng.normal(0, 1, n)
+    y_mono = np.exp(0.8 * x[:, 0]) - 0.1 * x[:, 1] ** 3 + rng.normal(0, 0.3, n)
+    y_nan = y_lin.copy()
+    y_nan[[3, 77, 150]] = np.nan
+    x_nan = x.copy()
+    x_nan[[5, 9], 2] = np.nan
+    for name, (yy, xx) in {"linear": (y_lin, x), "monotone": (y_mono, x),
+                           "with_nan": (y_nan, x_nan)}.items():
+        w.add(name, "y", yy)
+        for j in range(xx.shape[1]):
+            w.add(name, "x%d" % j, xx[:, j])
+        for ranks in (False, True):
+            coef, r2, count = src(yy, xx, ranks)
+            tag = "srrc" if ranks else "src"
+            w.add(name, tag, coef)
+            w.add(name, tag + "_r2", r2)
+            w.add(name, "count", count)
+    # Monte Carlo filtering: the limit breaks when the first input is large.
+    n = 240
+    xin = rng.normal(0, 1, (n, 2))
+    held = (xin[:, 0] + 0.3 * rng.normal(0, 1, n)) < 1.0
+    for j in range(2):
+        a, b = xin[held, j], xin[~held, j]
+        ks = stats.ks_2samp(a, b)
+        name = "filter_%d" % j
+        w.add(name, "x", xin[:, j])
+        w.add(name, "held", held.astype(float))
+        w.add(name, "ks", [ks.statistic, ks.pvalue, np.median(b) - np.median(a)])
+        w.add(name, "groups", [len(a), len(b)])
+    # Containment radii and Mardia on normal, skewed and heavy-tailed points.
+    probs = [0.5, 0.9, 0.99]
+    cases = {
+        "normal_400": (rng.normal(0, 2, 400), 0.5 * rng.normal(0, 1, 400)),
+        "skewed_300": (rng.exponential(3, 300) - 1.0, rng.normal(0, 1, 300)),
+        "heavy_200": (rng.standard_t(2, 200), rng.standard_t(2, 200)),
+        "small_24": (rng.normal(1, 1, 24), rng.normal(-1, 2, 24)),
+    }
+    for name, (ex, ny) in cases.items():
+        w.add(name, "x", ex)
+        w.add(name, "y", ny)
+        w.add(name, "radii", np.percentile(np.hypot(ex, ny), [100 * p for p in probs]))
+        w.add(name, "mardia", mardia(ex, ny))
+    w.close()
+
+
+def sequential():
+    w = Writer("sequential.csv", "beta-binomial mixture martingale ln M = betaln(a+k, b+n-k) - "
+               "betaln(a, b) - k ln p - (n-k) ln(1-p) (scipy.special.betaln), and the "
+               "confidence sequence {p : ln M < ln(1/alpha)} ends by scipy.optimize.brentq")
+    from scipy.optimize import brentq
+    from scipy.special import betaln
+    cases = [(0, 0, 0.5, 1.0, 1.0, 0.05), (10, 10, 0.9, 1.0, 1.0, 0.05),
+             (1100, 1100, 0.9973, 2 * 0.9973, 2 * 0.0027, 0.05),
+             (95, 100, 0.9, 1.8, 0.2, 0.05), (50, 100, 0.9973, 1.9946, 0.0054, 0.05),
+             (480, 500, 0.95, 1.0, 1.0, 0.01), (3, 40, 0.2, 0.5, 0.5, 0.1),
+             (0, 25, 0.3, 1.0, 1.0, 0.05)]
+    for i, (k, n, p, a, b, alpha) in enumerate(cases):
+        def logm(q):
+            return betaln(a + k, b + n - k) - betaln(a, b) - k * math.log(q) - \
+                (n - k) * math.log1p(-q)
+        thr = math.log(1.0 / alpha)
+        centre = min(max(k / n if n else a / (a + b), 1e-15), 1 - 1e-15)
+        lo = 0.0 if logm(1e-300) < thr else brentq(lambda q: logm(q) - thr, 1e-300, centre,
+                                                   xtol=1e-14)
+        hi = 1.0 if logm(1 - 1e-16) < thr else brentq(lambda q: logm(q) - thr, centre,
+                                                      1 - 1e-16, xtol=1e-14)
+        w.add("case_%d" % i, "row", [k, n, p, a, b, alpha, logm(p), lo, hi])
+    w.close()
+
+
 def main():
     # binomtest computes a p-value nobody reads here; its 0/0 warnings at k = 0
     # or k = n are noise.
@@ -351,6 +461,8 @@ def main():
     proportions()
     samples()
     histograms()
+    sensitivity()
+    sequential()
 
 
 if __name__ == "__main__":
