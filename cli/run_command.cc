@@ -9,9 +9,12 @@
 
 #include "cli/commands.h"
 #include "core/common/error.h"
+#include "core/h5/h5.h"
 #include "montecarlo/campaign.h"
 #include "montecarlo/mpi_runner.h"
 #include "montecarlo/runner.h"
+#include "reports/criteria.h"
+#include "reports/sequential.h"
 
 namespace corridor::cli {
 namespace {
@@ -35,7 +38,38 @@ struct RunArgs {
   bool resume = false;
   double checkpoint_s = 10.0;
   bool quiet = false;
+  std::string stop_when_decided;  // a criteria file; empty: run to the planned count
 };
+
+// Whether `constraint` (heat_rate, dynamic_pressure, normal_load or all) held
+// in a trial, by the rule of reports/report.h: the trial did not fail and
+// its margin is >= 0 (NaN does not hold).
+bool Held(const montecarlo::TrialRecord& record, const std::string& constraint) {
+  if (record.status != 0) return false;
+  if (constraint == "all") {
+    return Held(record, "heat_rate") && Held(record, "dynamic_pressure") &&
+           Held(record, "normal_load");
+  }
+  return record.Value("margin_" + constraint) >= 0.0;
+}
+
+// Records the sequential stopping rule and where it stopped in the store's
+// root attributes (docs/store-schema.md).
+void RecordStop(const std::string& store_path, const std::string& criteria_path,
+                const reports::SequentialStop& stop) {
+  h5::File file = h5::File::Open(store_path, h5::OpenMode::kReadWrite);
+  file.SetAttribute("stop_rule", stop.rule());
+  file.SetAttribute("stop_criteria_file", criteria_path);
+  file.SetAttribute("stop_decision", stop.verdict());
+  file.SetAttribute("stop_decided_at_trials", static_cast<std::int64_t>(stop.decided_at()));
+  std::string decisions;
+  for (const reports::SequentialCriterion& c : stop.criteria()) {
+    decisions += fmt::format("{}{}: {} at {} trials", decisions.empty() ? "" : "; ", c.name(),
+                             reports::to_string(c.decision()), c.decided_at());
+  }
+  file.SetAttribute("stop_criteria_decisions", decisions);
+  file.Close();
+}
 
 int RunRun(const RunArgs& args) {
   const montecarlo::CampaignConfig config = montecarlo::LoadCampaign(args.campaign_path);
@@ -58,6 +92,19 @@ int RunRun(const RunArgs& args) {
   options.checkpoint_interval_s = args.checkpoint_s;
   options.progress = !args.quiet;
   options.stop = &g_stop_signal;
+  std::optional<reports::SequentialStop> sequential;
+  if (!args.stop_when_decided.empty()) {
+    if (args.resume) {
+      throw InputError("command line", 0, "--stop-when-decided",
+                       "a fresh campaign: the sequential rule must see every trial from the "
+                       "first, so it cannot be combined with --resume");
+    }
+    sequential.emplace(reports::load_criteria(args.stop_when_decided));
+    options.stop_after_commit = [&sequential](const montecarlo::TrialRecord& record) {
+      return sequential->add(
+          [&record](const std::string& constraint) { return Held(record, constraint); });
+    };
+  }
 
   g_stop_signal = 0;
   std::signal(SIGINT, OnStopSignal);
@@ -78,6 +125,16 @@ int RunRun(const RunArgs& args) {
                            r.result.failed);
   std::cout << fmt::format("wall time        {:.2f} s on {} thread(s) x {} rank(s)\n",
                            r.result.wall_time_s, r.result.threads, r.ranks);
+  if (sequential) {
+    RecordStop(options.out_path, args.stop_when_decided, *sequential);
+    std::cout << fmt::format(
+        "sequential stop  {} after {} trials ({})\n",
+        sequential->decided() ? "gate decided: " + sequential->verdict()
+                              : std::string("not decided"),
+        sequential->decided() ? sequential->decided_at() : sequential->trials(),
+        args.stop_when_decided);
+    if (sequential->decided() && g_stop_signal == 0) return kExitOk;
+  }
   if (r.result.complete) return kExitOk;
   const int signal_number = g_stop_signal;
   std::cout << fmt::format(
@@ -102,6 +159,9 @@ void RegisterRun(CLI::App& app, Action& action) {
   cmd->add_option("--checkpoint-s", args->checkpoint_s,
                   "Least seconds between two store checkpoints (default 10)");
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
+  cmd->add_option("--stop-when-decided", args->stop_when_decided,
+                  "Stop as soon as the probability criteria of this criteria file (as for "
+                  "`corridor check`) are decided by a confidence sequence (docs/reports.md)");
   cmd->callback([args, &action]() { action = [args]() { return RunRun(*args); }; });
 }
 

@@ -162,9 +162,12 @@ DistributedResult RunDistributed(const CampaignConfig& config, const RunOptions&
   tbb::task_arena arena(threads);
 
   std::int64_t stop = 0;
+  bool stop_from_callback = false;  // rank 0: options.stop_after_commit asked to stop
   try {
     for (std::int64_t first = start.first; first < start.planned; first += round) {
-      if (mpi.rank == 0) stop = (options.stop != nullptr && *options.stop != 0) ? 1 : 0;
+      if (mpi.rank == 0) {
+        stop = (stop_from_callback || (options.stop != nullptr && *options.stop != 0)) ? 1 : 0;
+      }
       MPI_Bcast(&stop, 1, Int64(), 0, World());
       if (stop != 0) break;
       const std::int64_t last = std::min(start.planned, first + round);
@@ -205,6 +208,14 @@ DistributedResult RunDistributed(const CampaignConfig& config, const RunOptions&
         std::sort(batch.begin(), batch.end(), [](const TrialRecord& a, const TrialRecord& b) {
           return a.trial_index < b.trial_index;
         });
+        if (options.stop_after_commit && !stop_from_callback) {
+          for (const TrialRecord& record : batch) {
+            if (options.stop_after_commit(record)) {
+              stop_from_callback = true;
+              break;
+            }
+          }
+        }
         writer->Commit(batch);
         writer->ShowProgress();
         writer->MaybeCheckpoint();

@@ -75,7 +75,10 @@ RunResult RunCampaign(const CampaignConfig& config, const RunOptions& options) {
   bool workers_done = false;
   std::atomic<bool> abort{false};
   std::atomic<std::int64_t> next_claim{writer.committed()};
-  auto stop_requested = [&options]() { return options.stop != nullptr && *options.stop != 0; };
+  std::atomic<bool> stop_from_callback{false};
+  auto stop_requested = [&options, &stop_from_callback]() {
+    return stop_from_callback.load() || (options.stop != nullptr && *options.stop != 0);
+  };
 
   std::exception_ptr worker_error;
   std::thread pool([&]() {
@@ -137,6 +140,14 @@ RunResult RunCampaign(const CampaignConfig& config, const RunOptions& options) {
       }
       // Wakes workers waiting on the window (the commit point moved, or a
       // stop was requested and they should leave).
+      if (options.stop_after_commit && !stop_from_callback.load()) {
+        for (const TrialRecord& record : batch) {
+          if (options.stop_after_commit(record)) {
+            stop_from_callback = true;
+            break;
+          }
+        }
+      }
       workers_cv.notify_all();
       writer.Commit(batch);
       writer.ShowProgress();

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "montecarlo/campaign.h"
+#include "montecarlo/record.h"
 #include "montecarlo/store.h"
 
 namespace corridor::montecarlo {
@@ -43,6 +44,12 @@ struct RunOptions {
   // Called by the writer thread after each batch of commits with the number
   // of trials committed so far (tests use it to stop a run part way).
   std::function<void(std::int64_t committed)> on_commit;
+  // Called by the committing thread with each trial just before it is
+  // committed, in trial_index order (trials committed by an earlier run that
+  // --resume continues are not passed). Returning true asks for a clean stop
+  // exactly as *stop does; the trials of the batch being committed are still
+  // committed. `corridor run --stop-when-decided` uses it.
+  std::function<bool(const TrialRecord& record)> stop_after_commit;
   std::size_t window = 0;  // reorder window; 0 chooses max(64, 16 x threads)
 };
 
