@@ -1,5 +1,6 @@
 // corridor compare: is a candidate campaign significantly worse than a baseline?
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <iostream>
 #include <memory>
@@ -17,6 +18,7 @@ struct CompareArgs {
   std::string candidate_path;
   bool json = false;
   double alpha = 0.05;
+  bool same_campaign = false;
 };
 
 int RunCompare(const CompareArgs& args) {
@@ -28,7 +30,18 @@ int RunCompare(const CompareArgs& args) {
   const reports::Store candidate = reports::read_store(args.candidate_path);
   reports::CompareOptions options;
   options.alpha = args.alpha;
+  if (args.same_campaign) {
+    const std::vector<std::string> d = reports::campaign_differences(baseline, candidate);
+    if (!d.empty()) {
+      throw InputError(
+          args.candidate_path, 0, "--same-campaign",
+          fmt::format("the baseline's campaign ({}); {}", args.baseline_path, fmt::join(d, "; ")));
+    }
+  }
   const reports::Comparison c = reports::compare_stores(baseline, candidate, options);
+  for (const std::string& d : c.differences) {
+    std::cerr << "corridor compare: warning: not the same campaign: " << d << "\n";
+  }
   if (args.json) {
     std::cout << reports::comparison_json(c).dump(2) << "\n";
   } else {
@@ -49,6 +62,9 @@ void RegisterCompare(CLI::App& app, Action& action) {
   cmd->add_flag("--json", args->json, "Print the comparison as one JSON object on stdout");
   cmd->add_option("--alpha", args->alpha,
                   "Family-wise significance level, Holm-corrected (default 0.05)");
+  cmd->add_flag("--same-campaign", args->same_campaign,
+                "Refuse (exit 2) when the stores differ in guidance, mission or dispersions "
+                "(otherwise a warning)");
   cmd->callback([args, &action]() { action = [args]() { return RunCompare(*args); }; });
 }
 

@@ -1,6 +1,15 @@
 // corridor report: statistics, plots and tables of a campaign store.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -9,7 +18,11 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
+#include "core/common/config_node.h"
 #include "core/common/error.h"
+#include "core/mission/mission.h"
+#include "core/models/entry_dynamics.h"
+#include "reports/compare.h"
 #include "reports/html.h"
 #include "reports/plots.h"
 #include "reports/report.h"
@@ -27,7 +40,151 @@ struct ReportArgs {
   double confidence = 0.95;
   double target = 0.9973;
   std::size_t worst = 10;
+  bool pdf = false;
+  std::string baseline_path;  // --baseline: warn when its campaign differs
 };
+
+extern "C" char** environ;
+
+// The heat-rate, dynamic-pressure and normal-load boundaries in the
+// altitude-speed plane on the store's nominal mission models: at each speed,
+// the altitude (found by bisection between 0 and 200 km, where each value
+// decreases with altitude) at which the constraint reaches its limit. Empty,
+// with a note on stderr, when the store has no mission text or it does not
+// parse.
+std::vector<reports::CorridorBoundary> Boundaries(const reports::Store& store) {
+  std::vector<reports::CorridorBoundary> out;
+  if (store.mission_yaml.empty()) return out;
+  try {
+    const ConfigNode root =
+        ConfigNode::LoadString(store.mission_yaml, store.path + ":/@mission_yaml");
+    const mission::Mission m = mission::ParseMission(root, store.mission_yaml);
+    const models::EntryModel model(m.model);
+    const models::Scaling& scaling = model.scaling();
+    double v_max = m.entry.speed_m_s;
+    for (const reports::TrajectorySeries& t : store.trajectories) {
+      for (const double v : t.speed_m_s) v_max = std::max(v_max, v);
+    }
+    struct Limit {
+      const char* label;
+      const char* unit;
+      double limit;
+      double models::PathValues::*value;
+    };
+    const Limit limits[] = {
+        {"heat rate", "W/m^2", m.limits.heat_rate_W_m2, &models::PathValues::heat_rate_W_m2},
+        {"dynamic pressure", "Pa", m.limits.dynamic_pressure_Pa,
+         &models::PathValues::dynamic_pressure_Pa},
+        {"normal load", "g", m.limits.normal_load_g, &models::PathValues::normal_load_g}};
+    for (const Limit& l : limits) {
+      reports::CorridorBoundary b;
+      b.name = fmt::format("{} limit {:.4g} {}", l.label, l.limit, l.unit);
+      auto value = [&](double altitude_m, double speed_m_s) {
+        models::Vector7 x = models::Vector7::Zero();
+        x(models::kR) = scaling.RadiusFromAltitude(altitude_m);
+        x(models::kV) = scaling.SpeedToScaled(speed_m_s);
+        return model.Path(x).*l.value;
+      };
+      for (int k = 0; k <= 300; ++k) {
+        const double v = 300.0 + (1.02 * v_max - 300.0) * k / 300.0;
+        double lo = 0.0;
+        double hi = 200e3;
+        double h = std::nan("");
+        if (value(lo, v) >= l.limit && value(hi, v) <= l.limit) {
+          for (int i = 0; i < 60; ++i) {
+            const double mid = 0.5 * (lo + hi);
+            (value(mid, v) >= l.limit ? lo : hi) = mid;
+          }
+          h = 0.5 * (lo + hi);
+        }
+        b.speed_m_s.push_back(v);
+        b.altitude_m.push_back(h);
+      }
+      out.push_back(std::move(b));
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "corridor report: corridor boundaries not drawn (the store's mission does not "
+                 "load here: "
+              << e.what() << ")\n";
+    out.clear();
+  }
+  return out;
+}
+
+// The headless browser that prints the PDF: CORRIDOR_CHROMIUM, or the first
+// of chromium, chromium-browser, google-chrome on PATH.
+std::string FindChromium() {
+  if (const char* env = std::getenv("CORRIDOR_CHROMIUM"); env && *env) return env;
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  for (const char* name : {"chromium", "chromium-browser", "google-chrome"}) {
+    std::size_t start = 0;
+    while (start <= dirs.size()) {
+      const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+      const fs::path candidate = fs::path(dirs.substr(start, end - start)) / name;
+      if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+      start = end + 1;
+    }
+  }
+  return {};
+}
+
+// Prints report.html to pdf_path with headless Chromium, in a fresh profile
+// directory that is removed afterwards. Throws std::runtime_error when the
+// browser is missing or fails.
+void PrintPdf(const fs::path& html, const std::string& pdf_path) {
+  const std::string browser = FindChromium();
+  if (browser.empty()) {
+    throw std::runtime_error(
+        "--pdf needs headless Chromium (Debian: chromium) on PATH or in CORRIDOR_CHROMIUM");
+  }
+  const char* base = std::getenv("TMPDIR");
+  std::string pattern = std::string(base && *base ? base : "/tmp") + "/corridor-chromium-XXXXXX";
+  std::vector<char> buffer(pattern.begin(), pattern.end());
+  buffer.push_back('\0');
+  if (::mkdtemp(buffer.data()) == nullptr) {
+    throw std::runtime_error("--pdf: cannot create a temporary browser profile directory");
+  }
+  const std::string profile = buffer.data();
+  std::vector<std::string> args = {browser,
+                                   "--headless",
+                                   "--no-sandbox",
+                                   "--disable-gpu",
+                                   "--disable-background-networking",
+                                   "--disable-component-update",
+                                   "--disable-sync",
+                                   "--no-first-run",
+                                   "--disable-extensions",
+                                   "--no-pdf-header-footer",
+                                   "--user-data-dir=" + profile,
+                                   "--print-to-pdf=" + pdf_path,
+                                   "file://" + fs::absolute(html).string()};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int rc = ::posix_spawnp(&pid, browser.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  int wstatus = 0;
+  if (rc == 0) {
+    while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+    }
+  }
+  std::error_code ec;
+  fs::remove_all(profile, ec);
+  if (rc != 0) {
+    throw std::runtime_error(fmt::format("--pdf: cannot run {}: {}", browser, std::strerror(rc)));
+  }
+  if (!WIFEXITED(wstatus) || WEXITSTATUS(wstatus) != 0 || !fs::exists(pdf_path) ||
+      fs::file_size(pdf_path, ec) == 0) {
+    throw std::runtime_error(fmt::format("--pdf: {} did not print {}", browser, pdf_path));
+  }
+}
 
 std::string Pct(double p) { return fmt::format("{:.4f} %", 100.0 * p); }
 
@@ -97,6 +254,10 @@ int RunReport(const ReportArgs& args) {
           fmt::format("expected a directory whose parent exists; '{}' does not", parent.string()));
     }
   }
+  if (args.pdf && args.out_dir.empty()) {
+    throw InputError("command line", 0, "--pdf",
+                     "--out DIR: the PDF is printed from DIR/report.html");
+  }
   reports::ReadOptions read;
   read.trajectories = !args.out_dir.empty();
   const reports::Store store = reports::read_store(args.store_path, read);
@@ -104,6 +265,13 @@ int RunReport(const ReportArgs& args) {
   options.confidence = args.confidence;
   options.target_probability = args.target;
   options.worst_trials = args.worst;
+  if (!args.baseline_path.empty()) {
+    const reports::Store baseline = reports::read_store(args.baseline_path);
+    for (const std::string& d : reports::campaign_differences(baseline, store)) {
+      std::cerr << "corridor report: warning: " << args.store_path << " and " << args.baseline_path
+                << " are not the same campaign: " << d << "\n";
+    }
+  }
   const reports::Report report = reports::build_report(store, options);
   const nlohmann::json json = reports::report_json(report);
 
@@ -118,7 +286,7 @@ int RunReport(const ReportArgs& args) {
     OutputFile html((dir / "report.html").string());
     OutputFile json_file((dir / "report.json").string());
     OutputFile csv((dir / "trials.csv").string());
-    const reports::PlotSet plots = reports::render_plots(store, report);
+    const reports::PlotSet plots = reports::render_plots(store, report, Boundaries(store));
     for (const std::string& note : plots.notes) std::cerr << "corridor report: " << note << "\n";
     auto write = [](const OutputFile& f, auto&& body) {
       std::ofstream out(f.temporary_path(), std::ios::binary);
@@ -136,6 +304,12 @@ int RunReport(const ReportArgs& args) {
         "corridor report: wrote {}/report.html, report.json, trials.csv ({} "
         "plots)\n",
         args.out_dir, plots.plots.size());
+    if (args.pdf) {
+      OutputFile pdf((dir / "report.pdf").string());
+      PrintPdf(dir / "report.html", pdf.temporary_path());
+      pdf.Commit();
+      std::cerr << fmt::format("corridor report: wrote {}/report.pdf\n", args.out_dir);
+    }
   }
   if (args.json) {
     std::cout << json.dump(2) << "\n";
@@ -160,6 +334,11 @@ void RegisterReport(CLI::App& app, Action& action) {
   cmd->add_option("--target", args->target,
                   "Probability each constraint should demonstrate (default 0.9973)");
   cmd->add_option("--worst", args->worst, "Worst trials listed per margin (default 10)");
+  cmd->add_option("--baseline", args->baseline_path,
+                  "Warn on stderr when this store's campaign differs (guidance, mission, "
+                  "dispersions)");
+  cmd->add_flag("--pdf", args->pdf,
+                "Also print report.pdf from report.html with headless Chromium (needs --out)");
   cmd->callback([args, &action]() { action = [args]() { return RunReport(*args); }; });
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -216,6 +217,81 @@ Comparison compare_stores(const Store& baseline, const Store& candidate,
   }
   for (const RateComparison& r : out.rates) out.regressions += r.regression ? 1 : 0;
   for (const DistributionComparison& d : out.distributions) out.regressions += d.regression ? 1 : 0;
+  out.differences = campaign_differences(baseline, candidate);
+  return out;
+}
+
+namespace {
+
+// Whether two YAML nodes hold the same data (scalars as written, maps by
+// key whatever their order and style, sequences in order).
+bool SameYaml(const YAML::Node& a, const YAML::Node& b) {
+  if (a.Type() != b.Type()) return false;
+  switch (a.Type()) {
+    case YAML::NodeType::Scalar:
+      return a.Scalar() == b.Scalar();
+    case YAML::NodeType::Sequence:
+      if (a.size() != b.size()) return false;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        if (!SameYaml(a[i], b[i])) return false;
+      }
+      return true;
+    case YAML::NodeType::Map:
+      if (a.size() != b.size()) return false;
+      for (const auto& entry : a) {
+        if (!entry.first.IsScalar()) return false;
+        const YAML::Node other = b[entry.first.Scalar()];
+        if (!other || !SameYaml(entry.second, other)) return false;
+      }
+      return true;
+    default:
+      return true;
+  }
+}
+
+// The parsed text, or a null node when it does not parse.
+YAML::Node Parse(const std::string& text) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception&) {
+    return YAML::Node();
+  }
+}
+
+// The block `key` of a parsed configuration (a null node when absent).
+YAML::Node Block(const YAML::Node& root, const char* key) {
+  if (!root.IsMap() || !root[key]) return YAML::Node();
+  return root[key];
+}
+
+}  // namespace
+
+std::vector<std::string> campaign_differences(const Store& baseline, const Store& candidate) {
+  std::vector<std::string> out;
+  const YAML::Node bc = Parse(baseline.config_yaml);
+  const YAML::Node cc = Parse(candidate.config_yaml);
+  if (!baseline.guidance.empty() && !candidate.guidance.empty() &&
+      baseline.guidance != candidate.guidance) {
+    out.push_back(fmt::format("guidance differs: baseline {}, candidate {}", baseline.guidance,
+                              candidate.guidance));
+  } else {
+    const YAML::Node b = Block(bc, "guidance");
+    const YAML::Node c = Block(cc, "guidance");
+    if (b && c && !SameYaml(b, c)) {
+      out.push_back("guidance settings differ (the configurations' guidance: blocks)");
+    }
+  }
+  if (!baseline.mission_yaml.empty() && !candidate.mission_yaml.empty()) {
+    const YAML::Node b = Parse(baseline.mission_yaml);
+    const YAML::Node c = Parse(candidate.mission_yaml);
+    const bool same = (b && c) ? SameYaml(b, c) : baseline.mission_yaml == candidate.mission_yaml;
+    if (!same) out.push_back("mission differs (the stores' mission_yaml)");
+  }
+  const YAML::Node bd = Block(bc, "dispersions");
+  const YAML::Node cd = Block(cc, "dispersions");
+  if ((bd || cd) && !(bd && cd && SameYaml(bd, cd))) {
+    out.push_back("dispersions differ (the configurations' dispersions: blocks)");
+  }
   return out;
 }
 
@@ -227,6 +303,7 @@ nlohmann::json comparison_json(const Comparison& c) {
   j["correction"] = "holm";
   j["regressions"] = c.regressions;
   j["regressed"] = c.regressions > 0;
+  j["campaign_differences"] = c.differences;
   nlohmann::json rates = nlohmann::json::object();
   for (const RateComparison& r : c.rates) {
     rates[r.name] = {{"baseline",
@@ -284,6 +361,10 @@ std::string comparison_text(const Comparison& c) {
   std::string o;
   o += fmt::format("baseline   {}\ncandidate  {}\nalpha      {} (family-wise, Holm)\n\n",
                    c.baseline_path, c.candidate_path, c.alpha);
+  for (const std::string& d : c.differences) {
+    o += fmt::format("WARNING    not the same campaign: {}\n", d);
+  }
+  if (!c.differences.empty()) o += "\n";
   o += fmt::format("{:<26} {:>10} {:>10} {:>10} {:>16} {:>10} {:>10}  {}\n", "rate", "baseline",
                    "candidate", "shift", "test", "p", "p (Holm)", "verdict");
   for (const RateComparison& r : c.rates) {

@@ -105,7 +105,18 @@ struct Comparison {
   std::vector<std::string> only_in_baseline;
   std::vector<std::string> only_in_candidate;
   std::size_t regressions = 0;
+  // campaign_differences(baseline, candidate): what makes the two campaigns
+  // different experiments (empty when they differ only by the code that
+  // flew them, the seed or the trial count).
+  std::vector<std::string> differences;
 };
+
+// What differs between the campaigns of two stores, one sentence each: the
+// guidance (root attribute guidance and the configuration's guidance: block),
+// the mission (mission_yaml) and the dispersions (the configuration's
+// dispersions: block, compared as parsed YAML so that comments and layout do
+// not count). Stores that do not record one of them are not compared on it.
+std::vector<std::string> campaign_differences(const Store& baseline, const Store& candidate);
 
 // Compares the stores. Throws InputError when alpha is not strictly between
 // 0 and 1 (field --alpha) or a store has no trials.

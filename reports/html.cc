@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -41,6 +42,10 @@ figure svg { width: 100%; height: auto; display: block; }
 figcaption { font-size: 0.9em; color: #444; }
 code { background: #f3f3f3; padding: 0 0.25em; }
 .scroll { overflow-x: auto; }
+td.unsupported { color: #999; font-style: italic; }
+td.wrap { white-space: normal; text-align: left; max-width: 28em; }
+@media print { body { max-width: none; margin: 0; } h2 { break-before: auto; }
+               figure, table { break-inside: avoid; } .scroll { overflow: visible; } }
 )";
 
 // Background colour of a correlation cell: blue for negative, red for
@@ -67,10 +72,21 @@ void MetricRows(std::ostringstream& o, const std::vector<MetricSummary>& metrics
     o << "<tr><td class=\"l\"><code>" << html_escape(m.name) << "</code></td><td class=\"l\">"
       << html_escape(m.units) << "</td><td>" << m.summary.count << "</td><td>" << N(m.summary.mean)
       << "</td><td>" << N(m.summary.std) << "</td><td>" << N(m.summary.min) << "</td>";
-    for (const Percentile& p : m.summary.percentiles) o << "<td>" << N(p.value) << "</td>";
+    for (const Percentile& p : m.summary.percentiles) {
+      if (percentile_supported(p.percent, m.summary.count)) {
+        o << "<td>" << N(p.value) << "</td>";
+      } else {
+        // The sample's extreme value, not an estimate of this percentile.
+        o << "<td class=\"unsupported\" title=\"not supported by " << m.summary.count
+          << " values: this is the sample's extreme\">" << N(p.value) << "&dagger;</td>";
+      }
+    }
     o << "<td>" << N(m.summary.max) << "</td></tr>\n";
   }
-  o << "</table></div>\n";
+  o << "</table></div>\n<p class=\"note\">&dagger; A percentile the sample cannot support: "
+       "with n values, the p-th percentile lies between two order statistics only when n p / 100 "
+       "&ge; 1 and n (1 &minus; p / 100) &ge; 1; otherwise the entry is the smallest or largest "
+       "value seen (for example the 99.865th percentile of fewer than 741 values).</p>\n";
 }
 
 // The width of an SVG's viewBox ("0 0 W H"), 0 when it has none.
@@ -140,6 +156,22 @@ std::string render_html(const Report& r, const PlotSet& plots) {
     << "; " << r.failed << " failed</td></tr>"
     << "<tr><th class=\"l\">confidence</th><td>" << N(c) << " (target probability "
     << N(r.options.target_probability) << ")</td></tr></table>\n";
+
+  if (!r.dispersions.empty()) {
+    o << "<h2 id=\"dispersions\">Dispersions as configured</h2>\n<p>The campaign's "
+         "<code>dispersions:</code> block as written (dispersions/README.md): each parameter's "
+         "distribution, its parameters in the block's units, and the unit (<i>percent</i>: the "
+         "spread is relative to the nominal value).</p>\n<table><tr><th class=\"l\">parameter</th>"
+         "<th class=\"l\">distribution</th><th class=\"l\">parameters (bounds, sd, ...)</th>"
+         "<th class=\"l\">unit</th></tr>\n";
+    for (const DispersionRow& d : r.dispersions) {
+      o << "<tr><td class=\"l\"><code>" << html_escape(d.parameter)
+        << "</code></td><td class=\"l\">" << html_escape(d.distribution)
+        << "</td><td class=\"wrap\">" << html_escape(d.parameters) << "</td><td class=\"l\">"
+        << html_escape(d.unit) << "</td></tr>\n";
+    }
+    o << "</table>\n";
+  }
 
   // Key findings: one line per constraint with its strongest driver.
   o << "<h2 id=\"summary\">Summary</h2>\n<ul>\n";
@@ -236,13 +268,41 @@ std::string render_html(const Report& r, const PlotSet& plots) {
   o << "<h2 id=\"margins\">Margins</h2>\n";
   for (const char* k : kConstraintNames) plot(std::string("margin_") + k);
 
+  o << "<h2 id=\"corridor\">Entry corridor</h2>\n";
+  plot("altitude_speed");
+  plot("altitude_time");
+  plot("ground_track");
+
   o << "<h2 id=\"histories\">Path-constraint envelopes</h2>\n";
   for (const char* k : kConstraintNames) plot(std::string("history_") + k);
-  plot("altitude_speed");
 
   o << "<h2 id=\"footprint\">Terminal footprint and miss distance</h2>\n";
   plot("footprint");
+  if (r.footprint) {
+    const Footprint& f = *r.footprint;
+    o << "<table><tr><th class=\"l\">containment about the target</th><th>radius (km)</th>"
+         "<th class=\"l\">supported by the sample</th></tr>\n";
+    for (const ContainmentRadius& cr : f.containment) {
+      o << "<tr><td class=\"l\">"
+        << (cr.probability == 0.5 ? std::string("CEP (50 %)")
+                                  : fmt::format("{:g} %", 100.0 * cr.probability))
+        << "</td><td>" << fmt::format("{:.4g}", cr.radius) << "</td><td class=\"l\">"
+        << (cr.supported ? "yes" : "no: the largest distance seen") << "</td></tr>\n";
+    }
+    o << "</table>\n<p>Normality of the footprint (Mardia, " << f.normality.count
+      << " points): skewness statistic " << N(f.normality.skewness_statistic)
+      << " (p = " << N(f.normality.skewness_p_value) << "), kurtosis z "
+      << N(f.normality.kurtosis_z) << " (p = " << N(f.normality.kurtosis_p_value) << "): "
+      << (f.normality.normal ? "normality not rejected at 5 %; the normal ellipse is drawn."
+                             : "normality rejected at 5 % (or untestable); the empirical contour "
+                               "is drawn instead of a normal ellipse.")
+      << "</p>\n";
+  }
   plot("miss_distance");
+
+  o << "<h2 id=\"convergence\">Convergence with the trial count</h2>\n";
+  plot("convergence_probability");
+  plot("convergence_percentiles");
 
   // Failures.
   o << "<h2 id=\"failures\">Failures by reason</h2>\n";
@@ -276,6 +336,89 @@ std::string render_html(const Report& r, const PlotSet& plots) {
         << html_escape(t.rerun_command) << "</code></td></tr>\n";
     }
     o << "</table>\n";
+  }
+
+  if (!r.worst_miss.trials.empty()) {
+    o << "<h3><code>miss_distance_m</code> (largest first)</h3>\n<table><tr><th>trial</th>"
+         "<th>miss distance (km)</th><th>status</th><th class=\"l\">reproduce</th></tr>\n";
+    for (const WorstTrial& t : r.worst_miss.trials) {
+      o << "<tr><td>" << t.trial_index << "</td><td>" << fmt::format("{:.4g}", t.margin / 1e3)
+        << "</td><td>" << t.status << "</td><td class=\"l\"><code>" << html_escape(t.rerun_command)
+        << "</code></td></tr>\n";
+    }
+    o << "</table>\n";
+  }
+
+  // Sensitivity: regression and filtering.
+  if (!r.sensitivity.empty()) {
+    o << "<h2 id=\"sensitivity\">What to tighten: sensitivity</h2>\n<p>Standardized regression "
+         "coefficients of each output on the sampled inputs (SRC: linear least squares on "
+         "standardized values; SRRC: the same on ranks). |coefficient| near 1 means the input "
+         "alone moves the output by about one standard deviation per standard deviation; R^2 "
+         "says how much of the output's variance the fit explains (when R^2 is low the "
+         "coefficients do not tell the story, look at the scatter plots).</p>\n";
+    o << "<div class=\"scroll\"><table><tr><th class=\"l\">input</th>";
+    for (const Sensitivity& sv : r.sensitivity) {
+      o << "<th><code>" << html_escape(sv.output) << "</code><br>SRC / SRRC</th>";
+    }
+    o << "</tr>\n";
+    for (std::size_t i = 0; i < inputs; ++i) {
+      o << "<tr><td class=\"l\"><code>" << html_escape(r.inputs[i].name) << "</code></td>";
+      for (const Sensitivity& sv : r.sensitivity) {
+        o << "<td style=\"background:" << RhoColour(sv.rank.coefficients[i]) << "\">"
+          << fmt::format("{:.3f}", sv.linear.coefficients[i]) << " / "
+          << fmt::format("{:.3f}", sv.rank.coefficients[i]) << "</td>";
+      }
+      o << "</tr>\n";
+    }
+    o << "<tr><th class=\"l\">R^2 (trials)</th>";
+    for (const Sensitivity& sv : r.sensitivity) {
+      o << "<th>" << fmt::format("{:.3f} / {:.3f}", sv.linear.r_squared, sv.rank.r_squared) << " ("
+        << sv.linear.count << ")</th>";
+    }
+    o << "</tr></table></div>\n";
+    for (const Sensitivity& sv : r.sensitivity) plot("scatter_" + sv.output);
+  }
+  if (!r.filtering.empty()) {
+    o << "<h3 id=\"filtering\">Monte Carlo filtering</h3>\n<p>For each limit (and for a miss "
+         "of more than 10 km), the input values of the trials that held are compared with those "
+         "of the trials that broke: Kolmogorov-Smirnov distance D (0: the same distribution, 1: "
+         "disjoint) and its two-sided p-value (exact for up to 10000 values per group). A small "
+         "p-value with a large D marks an input whose range decides the outcome; the median "
+         "shift says in which direction (broke minus held). Empty cells: every trial held or "
+         "every trial broke.</p>\n<div class=\"scroll\"><table><tr><th class=\"l\">input</th>";
+    std::vector<std::string> outcomes;
+    for (const Filtering& f : r.filtering) {
+      if (std::find(outcomes.begin(), outcomes.end(), f.outcome) == outcomes.end()) {
+        outcomes.push_back(f.outcome);
+      }
+    }
+    for (const std::string& oc : outcomes) {
+      o << "<th>" << html_escape(oc == "miss" ? "miss > 10 km" : oc) << "<br>D (p) shift</th>";
+    }
+    o << "</tr>\n";
+    for (std::size_t i = 0; i < inputs; ++i) {
+      o << "<tr><td class=\"l\"><code>" << html_escape(r.inputs[i].name) << "</code></td>";
+      for (std::size_t k = 0; k < outcomes.size(); ++k) {
+        const Filtering& f = r.filtering[k * inputs + i];
+        if (std::isnan(f.result.ks.statistic)) {
+          o << "<td>&ndash;</td>";
+          continue;
+        }
+        const bool strong = f.result.ks.p_value < 0.01;
+        o << "<td" << (strong ? " class=\"bad\"" : "") << ">"
+          << fmt::format("{:.3f}", f.result.ks.statistic) << " <span class=\"note\">("
+          << fmt::format("{:.2g}", f.result.ks.p_value) << ")</span> "
+          << fmt::format("{:+.3g}", f.result.ks.shift) << "</td>";
+      }
+      o << "</tr>\n";
+    }
+    o << "<tr><th class=\"l\">trials held / broke</th>";
+    for (std::size_t k = 0; k < outcomes.size(); ++k) {
+      const Filtering& f = r.filtering[k * inputs];
+      o << "<th>" << f.result.held << " / " << f.result.broke << "</th>";
+    }
+    o << "</tr></table></div>\n";
   }
 
   // Drivers.

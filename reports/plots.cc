@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -193,13 +194,21 @@ void DistributionPlot(const TempDir& dir, const std::string& id, const std::stri
   Draw(dir, id, title, caption, s, set);
 }
 
+// Rotates east/north km into downrange/crossrange km for a heading
+// clockwise from north.
+std::pair<double, double> DownCross(double east, double north, double heading_deg) {
+  const double h = heading_deg * std::numbers::pi / 180.0;
+  return {east * std::sin(h) + north * std::cos(h), east * std::cos(h) - north * std::sin(h)};
+}
+
 void FootprintPlot(const TempDir& dir, const Footprint& f, PlotSet& set) {
   {
     std::ofstream out(dir.file("footprint_points.dat"));
     for (const std::size_t i : Thin(f.count)) {
-      out << G(f.east_km[i]) << ' ' << G(f.north_km[i]) << '\n';
+      out << G(f.crossrange_km[i]) << ' ' << G(f.downrange_km[i]) << '\n';
     }
   }
+  const bool ellipse = std::isfinite(f.semi_major_km) && f.normality.normal;
   {
     std::ofstream out(dir.file("footprint_ellipse.dat"));
     const double a = f.orientation_deg * std::numbers::pi / 180.0;
@@ -207,29 +216,88 @@ void FootprintPlot(const TempDir& dir, const Footprint& f, PlotSet& set) {
       const double t = 2.0 * std::numbers::pi * k / 180.0;
       const double u = f.semi_major_km * std::cos(t);
       const double v = f.semi_minor_km * std::sin(t);
-      out << G(f.mean_east_km + u * std::cos(a) - v * std::sin(a)) << ' '
-          << G(f.mean_north_km + u * std::sin(a) + v * std::cos(a)) << '\n';
+      const auto [d, c] =
+          DownCross(f.mean_east_km + u * std::cos(a) - v * std::sin(a),
+                    f.mean_north_km + u * std::sin(a) + v * std::cos(a), f.heading_deg);
+      out << G(c) << ' ' << G(d) << '\n';
     }
   }
-  std::string s = Header(dir.file("footprint.svg"), 720, 620);
-  s += "set size ratio -1\nset xlabel 'east of target (km)'\nset ylabel 'north of target (km)'\n";
-  s += "set title 'Terminal footprint'\n";
-  const bool ellipse = std::isfinite(f.semi_major_km);
+  {
+    std::ofstream out(dir.file("footprint_contour.dat"));
+    for (std::size_t k = 0; k <= f.contour_km.size() && !f.contour_km.empty(); ++k) {
+      const auto& q = f.contour_km[k % f.contour_km.size()];
+      const auto [d, c] = DownCross(q.first, q.second, f.heading_deg);
+      out << G(c) << ' ' << G(d) << '\n';
+    }
+  }
+  {
+    std::ofstream out(dir.file("footprint_circles.dat"));
+    for (const ContainmentRadius& r : f.containment) {
+      for (int k = 0; k <= 180; ++k) {
+        const double t = 2.0 * std::numbers::pi * k / 180.0;
+        out << G(r.radius * std::cos(t)) << ' ' << G(r.radius * std::sin(t)) << '\n';
+      }
+      out << "\n\n";
+    }
+  }
+  std::string s = Header(dir.file("footprint.svg"), 980, 640);
+  s += "set size ratio -1\nset xlabel 'crossrange, right of the target heading (km)'\n"
+       "set ylabel 'downrange along the target heading (km)'\n"
+       "set title 'Terminal footprint about the target'\nset key outside right top vertical\n";
   s += fmt::format("plot {} using 1:2 with points pt 7 ps 0.35 lc rgb '#5b8fd1' title 'trials'",
                    Q(dir.file("footprint_points.dat")));
+  const char* colours[] = {"#1e7b34", "#d68910", "#7d3c98"};
+  for (std::size_t i = 0; i < f.containment.size() && i < 3; ++i) {
+    const ContainmentRadius& r = f.containment[i];
+    s += fmt::format(
+        ", {} index {} using 1:2 with lines lw 1.5 dt {} lc rgb '{}' title {}",
+        Q(dir.file("footprint_circles.dat")), i, r.supported ? 1 : 3, colours[i],
+        Q(fmt::format("{} {:.4g} km{}", i == 0 ? "CEP" : fmt::format("{:g} %", 100 * r.probability),
+                      r.radius, r.supported ? "" : " (beyond the sample)")));
+  }
   if (ellipse) {
-    s += fmt::format(", {} using 1:2 with lines lw 2 lc rgb '#c0392b' title '{} % ellipse'",
+    s += fmt::format(", {} using 1:2 with lines lw 2 lc rgb '#c0392b' title '{} % normal ellipse'",
                      Q(dir.file("footprint_ellipse.dat")), G(100.0 * f.probability));
+  } else if (!f.contour_km.empty()) {
+    s += fmt::format(
+        ", {} using 1:2 with lines lw 2 lc rgb '#c0392b' title 'empirical {:g} % contour'",
+        Q(dir.file("footprint_contour.dat")), 100.0 * f.contour_probability);
   }
   s += fmt::format(", '-' using 1:2 with points pt 3 ps 2.5 lw 2 lc rgb '#111111' title {}\n",
                    Q(f.has_target ? "target" : "mean point (no target in store)"));
-  s += f.has_target ? "0 0\ne\n" : fmt::format("{} {}\ne\n", G(f.mean_east_km), G(f.mean_north_km));
+  if (f.has_target) {
+    s += "0 0\ne\n";
+  } else {
+    const auto [d, c] = DownCross(f.mean_east_km, f.mean_north_km, f.heading_deg);
+    s += fmt::format("{} {}\ne\n", G(c), G(d));
+  }
+  std::string radii;
+  for (const ContainmentRadius& r : f.containment) {
+    radii += fmt::format(
+        "{}{} {:.3g} km{}", radii.empty() ? "" : ", ",
+        r.probability == 0.5 ? "CEP (50 %)" : fmt::format("{:g} %", 100 * r.probability), r.radius,
+        r.supported ? "" : " (not supported by the sample: the largest distance)");
+  }
+  const std::string shape =
+      ellipse
+          ? fmt::format(
+                "Mardia's test does not reject bivariate normality at 5 % (skewness p = {:.3g}, "
+                "kurtosis p = {:.3g}), so the {} % ellipse of the normal distribution with the "
+                "sample mean and covariance is drawn: semi-axes {:.3g} km and {:.3g} km.",
+                f.normality.skewness_p_value, f.normality.kurtosis_p_value,
+                G(100.0 * f.probability), f.semi_major_km, f.semi_minor_km)
+          : fmt::format(
+                "Mardia's test rejects bivariate normality at 5 % or cannot be applied "
+                "(skewness p = {:.3g}, kurtosis p = {:.3g}), so no normal ellipse is drawn; the "
+                "contour is the convex hull of the {:g} % of trials nearest the mean in "
+                "Mahalanobis distance.",
+                f.normality.skewness_p_value, f.normality.kurtosis_p_value,
+                100.0 * f.contour_probability);
   const std::string caption = fmt::format(
-      "Final positions of the {} trials that did not fail, east/north of the target in a local "
-      "plane (R = {} km). The ellipse holds {} % of a normal distribution with the sample mean "
-      "and covariance: semi-axes {:.3g} km and {:.3g} km, major axis {:.1f} deg from east.",
-      f.count, G(kFootprintRadiusKm), G(100.0 * f.probability), f.semi_major_km, f.semi_minor_km,
-      f.orientation_deg);
+      "Final positions of the {} trials that did not fail, downrange along the target heading "
+      "({:.4g} deg from north) and crossrange to its right, in a local plane (R = {} km). "
+      "Containment radii about the target from the trials: {}. {}",
+      f.count, f.heading_deg, G(kFootprintRadiusKm), radii, shape);
   Draw(dir, "footprint", "Terminal footprint", caption, s, set);
 }
 
@@ -278,7 +346,12 @@ void CdfCurves(const TempDir& dir, const std::string& id, const std::string& tit
   std::size_t k = 0;
   for (const auto& [name, values] : series) {
     const std::vector<double> finite = Finite(values);
-    if (finite.empty()) continue;
+    // A series without one positive time (open-loop guidance solves nothing)
+    // would draw an empty curve: leave it out and say so.
+    if (std::none_of(finite.begin(), finite.end(), [](double v) { return v > 0.0; })) {
+      set.notes.push_back(fmt::format("{}: {} left out (no positive value)", title, name));
+      continue;
+    }
     for (const double v : finite) all_positive = all_positive && v > 0.0;
     const std::string file = dir.file(fmt::format("{}_{}.dat", id, k++));
     WriteCdfData(file, empirical_cdf(finite));
@@ -287,7 +360,7 @@ void CdfCurves(const TempDir& dir, const std::string& id, const std::string& tit
                         Q(file), Q(fmt::format("{} (p99 {:.4g} s)", name, p99)));
   }
   if (plot.empty()) {
-    set.notes.push_back(fmt::format("{}: not drawn (no finite values)", title));
+    set.notes.push_back(fmt::format("{}: not drawn (no series with a positive value)", title));
     return;
   }
   std::string s = Header(dir.file(id + ".svg"), 960, 420);
@@ -299,6 +372,327 @@ void CdfCurves(const TempDir& dir, const std::string& id, const std::string& tit
       Q(xlabel), Q(title));
   s += "plot " + plot + "\n";
   Draw(dir, id, title, caption, s, set);
+}
+
+// The stored trajectories a fan draws: at most `most`, evenly spread.
+std::vector<const TrajectorySeries*> FanTrajectories(const Store& store, std::size_t most) {
+  std::vector<const TrajectorySeries*> out;
+  const std::size_t n = store.trajectories.size();
+  if (n == 0) return out;
+  const std::size_t k = std::min(n, most);
+  for (std::size_t i = 0; i < k; ++i) {
+    out.push_back(&store.trajectories[k == 1 ? 0 : i * (n - 1) / (k - 1)]);
+  }
+  return out;
+}
+
+// The stored trajectory of the trial with the lowest smallest margin (a
+// failed trial counts as lowest), or nullptr.
+const TrajectorySeries* WorstStored(const Store& store, double& worst_margin) {
+  std::map<std::int64_t, std::size_t> row_of;
+  for (std::size_t i = 0; i < store.trials(); ++i) row_of[store.trial_index[i]] = i;
+  const TrajectorySeries* worst = nullptr;
+  worst_margin = std::numeric_limits<double>::infinity();
+  for (const TrajectorySeries& t : store.trajectories) {
+    const auto it = row_of.find(t.trial_index);
+    if (it == row_of.end()) continue;
+    double m = store.status[it->second] != 0 ? -std::numeric_limits<double>::infinity()
+                                             : std::numeric_limits<double>::infinity();
+    for (const char* c : kConstraintNames) {
+      const double v = store.find(std::string("margin_") + c)->values[it->second];
+      if (std::isfinite(v)) m = std::min(m, v);
+    }
+    if (worst == nullptr || m < worst_margin) {
+      worst = &t;
+      worst_margin = m;
+    }
+  }
+  return worst;
+}
+
+// Writes x/y of trajectories as gnuplot blocks (blank line between curves).
+void WriteCurves(const std::string& path, const std::vector<const TrajectorySeries*>& curves,
+                 std::vector<double> TrajectorySeries::*x, double x_scale,
+                 std::vector<double> TrajectorySeries::*y, double y_scale) {
+  std::ofstream out(path);
+  for (const TrajectorySeries* t : curves) {
+    const std::vector<double>& xv = t->*x;
+    const std::vector<double>& yv = t->*y;
+    const std::size_t n = std::min(xv.size(), yv.size());
+    const std::size_t step = std::max<std::size_t>(1, n / 400);
+    for (std::size_t i = 0; i < n; i += step) {
+      if (std::isfinite(xv[i]) && std::isfinite(yv[i])) {
+        out << G(x_scale * xv[i]) << ' ' << G(y_scale * yv[i]) << '\n';
+      }
+    }
+    out << "\n";
+  }
+}
+
+// Altitude against speed (or time): bands, a fan of trials, the worst stored
+// trial, the boundary curves and the target altitude.
+void CorridorPlot(const TempDir& dir, const Store& store, bool against_speed,
+                  const std::vector<CorridorBoundary>& boundaries, PlotSet& set) {
+  const std::string id = against_speed ? "altitude_speed" : "altitude_time";
+  const std::string title =
+      against_speed ? "Entry corridor: altitude against speed" : "Altitude against time";
+  // Bands of altitude over speed (first passage of each speed) or time.
+  std::vector<std::vector<double>> negated;
+  std::vector<const std::vector<double>*> xs;
+  std::vector<const std::vector<double>*> ys;
+  negated.reserve(store.trajectories.size());
+  for (const TrajectorySeries& t : store.trajectories) {
+    if (t.altitude_m.empty() || (against_speed && t.speed_m_s.empty())) continue;
+    if (against_speed) {
+      std::vector<double> n;
+      for (const double v : t.speed_m_s) n.push_back(-v);
+      negated.push_back(std::move(n));
+      xs.push_back(&negated.back());
+    } else {
+      xs.push_back(&t.time_s);
+    }
+    ys.push_back(&t.altitude_m);
+  }
+  const Bands b = percentile_bands(xs, ys, 300);
+  if (b.grid.empty()) {
+    set.notes.push_back(fmt::format("{}: not drawn (no trajectory samples)", title));
+    return;
+  }
+  const double xs_scale = against_speed ? -1e-3 : 1.0;
+  {
+    std::ofstream out(dir.file(id + ".dat"));
+    for (std::size_t i = 0; i < b.grid.size(); ++i) {
+      out << G(xs_scale * b.grid[i]) << ' ' << G(b.p0[i] / 1e3) << ' ' << G(b.p5[i] / 1e3) << ' '
+          << G(b.p50[i] / 1e3) << ' ' << G(b.p95[i] / 1e3) << ' ' << G(b.p100[i] / 1e3) << '\n';
+    }
+  }
+  auto x_member = against_speed ? &TrajectorySeries::speed_m_s : &TrajectorySeries::time_s;
+  const double x_scale = against_speed ? 1e-3 : 1.0;
+  const std::vector<const TrajectorySeries*> fan = FanTrajectories(store, 40);
+  WriteCurves(dir.file(id + "_fan.dat"), fan, x_member, x_scale, &TrajectorySeries::altitude_m,
+              1e-3);
+  double worst_margin = 0.0;
+  const TrajectorySeries* worst = WorstStored(store, worst_margin);
+  if (worst != nullptr) {
+    WriteCurves(dir.file(id + "_worst.dat"), {worst}, x_member, x_scale,
+                &TrajectorySeries::altitude_m, 1e-3);
+  }
+  double top = 0.0;
+  for (const double v : b.p100) top = std::max(top, v / 1e3);
+  std::string s = Header(dir.file(id + ".svg"), 980, 560);
+  s += fmt::format("set xlabel {}\nset ylabel 'altitude (km)'\nset title {}\n",
+                   Q(against_speed ? "speed (km/s)" : "time (s)"), Q(title));
+  // The corridor leaves the top left (slow and high) empty against speed,
+  // and the top right (late and high) against time: the key goes there.
+  s += fmt::format("set style fill solid 1.0 noborder\nset key inside {} top vertical opaque\n",
+                   against_speed ? "left" : "right");
+  s += fmt::format("set yrange [0:{}]\n", G(1.08 * top));
+  if (against_speed) {
+    double vmax = 0.0;
+    for (const double v : b.grid) vmax = std::max(vmax, -v / 1e3);
+    s += fmt::format("set xrange [0:{}]\n", G(1.04 * vmax));
+  }
+  const std::string data = Q(dir.file(id + ".dat"));
+  s += fmt::format(
+      "plot {0} using 1:2:6 with filledcurves lc rgb '#d6e4f5' title 'min-max', "
+      "{0} using 1:3:5 with filledcurves lc rgb '#9dbfe8' title '5-95 %', "
+      "{1} using 1:2 with lines lw 0.5 lc rgb '#7f8c8d' title '{2} trials', "
+      "{0} using 1:4 with lines lw 2 lc rgb '#1f4e8c' title 'median'",
+      data, Q(dir.file(id + "_fan.dat")), fan.size());
+  if (worst != nullptr) {
+    s += fmt::format(", {} using 1:2 with lines lw 2.5 lc rgb '#c0392b' title {}",
+                     Q(dir.file(id + "_worst.dat")),
+                     Q(fmt::format("worst stored trial {} (min margin {:.3g})", worst->trial_index,
+                                   worst_margin)));
+  }
+  if (against_speed) {
+    const char* colours[] = {"#e67e22", "#8e44ad", "#16a085"};
+    for (std::size_t k = 0; k < boundaries.size(); ++k) {
+      const std::string file = dir.file(fmt::format("{}_boundary_{}.dat", id, k));
+      std::ofstream out(file);
+      for (std::size_t i = 0; i < boundaries[k].speed_m_s.size(); ++i) {
+        if (std::isfinite(boundaries[k].altitude_m[i])) {
+          out << G(boundaries[k].speed_m_s[i] / 1e3) << ' ' << G(boundaries[k].altitude_m[i] / 1e3)
+              << '\n';
+        }
+      }
+      s += fmt::format(", {} using 1:2 with lines lw 2 dt 2 lc rgb '{}' title {}", Q(file),
+                       colours[k % 3], Q(boundaries[k].name));
+    }
+  }
+  if (std::isfinite(store.target_altitude_m)) {
+    s += fmt::format(", {} with lines lw 1.5 dt 4 lc rgb '#111111' title {}",
+                     G(store.target_altitude_m / 1e3),
+                     Q(fmt::format("target altitude {:.4g} km", store.target_altitude_m / 1e3)));
+  }
+  s += "\n";
+  const std::string caption = fmt::format(
+      "Altitude percentile bands over {} stored trajectories{}, {} of them drawn as thin lines, "
+      "and the stored trial with the smallest margin in red.{}{}",
+      xs.size(),
+      against_speed ? " against speed (each trajectory taken at the first time it slows to each "
+                      "speed)"
+                    : " against time (only trajectories still flying count)",
+      fan.size(),
+      against_speed && !boundaries.empty()
+          ? " Dashed curves: the altitude at which heat rate, dynamic pressure and normal load "
+            "reach their limits at each speed on the nominal mission models (flight below a "
+            "curve breaks that limit; normal load taken at the angle-of-attack profile)."
+          : "",
+      std::isfinite(store.target_altitude_m) ? " The dotted line is the target altitude." : "");
+  Draw(dir, id, title, caption, s, set);
+}
+
+void GroundTrackPlot(const TempDir& dir, const Store& store, PlotSet& set) {
+  std::vector<const TrajectorySeries*> fan;
+  for (const TrajectorySeries* t : FanTrajectories(store, 200)) {
+    if (!t->longitude_deg.empty() && !t->latitude_deg.empty()) fan.push_back(t);
+  }
+  if (fan.empty()) {
+    set.notes.push_back("Ground track: not drawn (the trajectories have no longitude/latitude)");
+    return;
+  }
+  WriteCurves(dir.file("ground_track.dat"), fan, &TrajectorySeries::longitude_deg, 1.0,
+              &TrajectorySeries::latitude_deg, 1.0);
+  double worst_margin = 0.0;
+  const TrajectorySeries* worst = WorstStored(store, worst_margin);
+  std::string s = Header(dir.file("ground_track.svg"), 980, 520);
+  s += "set xlabel 'longitude (deg)'\nset ylabel 'latitude (deg)'\n"
+       "set title 'Ground tracks'\nset key outside right top vertical\n";
+  s += fmt::format("plot {} using 1:2 with lines lw 0.6 lc rgb '#5b8fd1' title '{} trials'",
+                   Q(dir.file("ground_track.dat")), fan.size());
+  if (worst != nullptr && !worst->longitude_deg.empty()) {
+    WriteCurves(dir.file("ground_track_worst.dat"), {worst}, &TrajectorySeries::longitude_deg, 1.0,
+                &TrajectorySeries::latitude_deg, 1.0);
+    s += fmt::format(", {} using 1:2 with lines lw 2.5 lc rgb '#c0392b' title {}",
+                     Q(dir.file("ground_track_worst.dat")),
+                     Q(fmt::format("worst stored trial {}", worst->trial_index)));
+  }
+  const bool target =
+      std::isfinite(store.target_latitude_deg) && std::isfinite(store.target_longitude_deg);
+  if (target) {
+    s += ", '-' using 1:2 with points pt 3 ps 2.5 lw 2 lc rgb '#111111' title 'target'\n";
+    s += fmt::format("{} {}\ne\n", G(store.target_longitude_deg), G(store.target_latitude_deg));
+  } else {
+    s += "\n";
+  }
+  Draw(dir, "ground_track", "Ground tracks",
+       fmt::format("Longitude and latitude of {} stored trajectories (evenly chosen), the worst "
+                   "stored trial in red, and the target.",
+                   fan.size()),
+       s, set);
+}
+
+void ConvergencePlots(const TempDir& dir, const Report& report, PlotSet& set) {
+  const Convergence& cv = report.convergence;
+  if (cv.trials.size() < 2) {
+    set.notes.push_back("Convergence: not drawn (fewer than two trials)");
+    return;
+  }
+  {
+    std::string s = Header(dir.file("convergence_probability.svg"), 980, 640);
+    s += "set multiplot layout 2,2\nunset key\nset style fill solid 1.0 noborder\n"
+         "set xlabel 'trials'\nset ylabel 'P(held)'\n";
+    for (std::size_t k = 0; k < cv.probabilities.size(); ++k) {
+      const Convergence::Series& p = cv.probabilities[k];
+      const std::string file = dir.file(fmt::format("convergence_p{}.dat", k));
+      std::ofstream out(file);
+      double lo = 1.0;
+      for (std::size_t i = 0; i < cv.trials.size(); ++i) {
+        out << cv.trials[i] << ' ' << G(p.value[i]) << ' ' << G(p.lower[i]) << ' ' << G(p.upper[i])
+            << '\n';
+        if (cv.trials[i] >= cv.trials.back() / 10) lo = std::min(lo, p.lower[i]);
+      }
+      lo = std::min(lo, report.options.target_probability);
+      s += fmt::format("set title {}\nset yrange [{}:1.0005]\n", Q(p.name),
+                       G(std::max(0.0, lo - 0.05 * (1.0 - lo))));
+      s += fmt::format(
+          "plot {0} using 1:3:4 with filledcurves lc rgb '#c9daf0' title '{1:g} % "
+          "Clopper-Pearson', "
+          "{0} using 1:2 with lines lw 2 lc rgb '#1f4e8c' title 'estimate', "
+          "{2} with lines dt 2 lw 1.5 lc rgb '#c0392b' title 'target {2}'\n",
+          Q(file), 100.0 * report.options.confidence, G(report.options.target_probability));
+    }
+    s += "unset multiplot\n";
+    Draw(dir, "convergence_probability", "Convergence of the probabilities",
+         fmt::format("Each P(held) estimated from the first n stored trials (dark line), with "
+                     "its two-sided {:g} % Clopper-Pearson interval (light band), against n; the "
+                     "dashed red line is the target probability. The interval is pointwise: "
+                     "reading it at many n is not a "
+                     "sequential test (docs/reports.md).",
+                     100.0 * report.options.confidence),
+         s, set);
+  }
+  if (!cv.percentiles.empty()) {
+    std::string s = Header(dir.file("convergence_percentiles.svg"), 980, 640);
+    s += "set multiplot layout 2,3\nunset key\nset xlabel 'trials'\n";
+    for (std::size_t k = 0; k < cv.percentiles.size(); ++k) {
+      const Convergence::Series& p = cv.percentiles[k];
+      const std::string file = dir.file(fmt::format("convergence_q{}.dat", k));
+      std::ofstream out(file);
+      const bool km = p.name.rfind("miss_distance_m", 0) == 0;
+      for (std::size_t i = 0; i < cv.trials.size(); ++i) {
+        if (std::isfinite(p.value[i])) {
+          out << cv.trials[i] << ' ' << G(km ? p.value[i] / 1e3 : p.value[i]) << '\n';
+        }
+      }
+      s += fmt::format("set title {}\nset ylabel {}\n", Q(p.name), Q(km ? "km" : "margin (1)"));
+      s += fmt::format("plot {} using 1:2 with lines lw 2 lc rgb '#1f4e8c'\n", Q(file));
+    }
+    s += "unset multiplot\n";
+    Draw(dir, "convergence_percentiles", "Convergence of key percentiles",
+         "Percentiles (numpy's linear rule) of the first n stored trials against n: the median "
+         "and 99th percentile of the miss distance and the 1st percentile of each margin.",
+         s, set);
+  }
+}
+
+void SensitivityPlots(const TempDir& dir, const Store& store, const Report& report, PlotSet& set) {
+  for (const Sensitivity& sens : report.sensitivity) {
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < sens.rank.coefficients.size(); ++i) {
+      if (std::isfinite(sens.rank.coefficients[i])) order.push_back(i);
+    }
+    if (order.empty()) continue;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return std::abs(sens.rank.coefficients[a]) > std::abs(sens.rank.coefficients[b]);
+    });
+    if (order.size() > 3) order.resize(3);
+    const NumericColumn* y = store.find(sens.output);
+    const bool km = sens.output == "miss_distance_m";
+    const std::string id = "scatter_" + sens.output;
+    std::string s = Header(dir.file(id + ".svg"), 980, 340);
+    s += fmt::format(
+        "set multiplot layout 1,{}\nunset key\nset xtics rotate by -30\n"
+        "set format x '%.4g'\nset format y '%.4g'\nset ylabel {}\n",
+        order.size(), Q(km ? "miss distance (km)" : sens.output + " (1)"));
+    std::string inputs;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const NumericColumn& x = store.inputs[order[k]];
+      const std::string file = dir.file(fmt::format("{}_{}.dat", id, k));
+      std::ofstream out(file);
+      for (const std::size_t i : Thin(store.trials())) {
+        if (std::isfinite(x.values[i]) && std::isfinite(y->values[i])) {
+          out << G(x.values[i]) << ' ' << G(km ? y->values[i] / 1e3 : y->values[i]) << '\n';
+        }
+      }
+      s += fmt::format("set xlabel {}\nset title {}\n",
+                       Q(x.name + (x.units.empty() ? "" : " (" + x.units + ")")),
+                       Q(fmt::format("SRRC {:.2f}", sens.rank.coefficients[order[k]])));
+      if (!km) {
+        s += "set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead dt 2 lc rgb '#c0392b'\n";
+      }
+      s += fmt::format("plot {} using 1:2 with points pt 7 ps 0.3 lc rgb '#1f4e8c'\n", Q(file));
+      inputs += (inputs.empty() ? "" : ", ") + x.name;
+    }
+    s += "unset multiplot\n";
+    Draw(dir, id, fmt::format("{} against its strongest inputs", sens.output),
+         fmt::format("{} of each trial against the {} inputs with the largest standardized "
+                     "rank-regression coefficients (rank R^2 = {:.2f}){}.",
+                     sens.output, inputs, sens.rank.r_squared,
+                     km ? "" : "; the dashed line is the limit (margin 0)"),
+         s, set);
+  }
 }
 
 std::string ConstraintUnits(const std::string& c) {
@@ -403,7 +797,8 @@ Bands percentile_bands(const std::vector<const std::vector<double>*>& xs,
   return b;
 }
 
-PlotSet render_plots(const Store& store, const Report& report) {
+PlotSet render_plots(const Store& store, const Report& report,
+                     const std::vector<CorridorBoundary>& boundaries) {
   PlotSet set;
   TempDir dir;
   if (!dir.ok()) {
@@ -469,31 +864,12 @@ PlotSet render_plots(const Store& store, const Report& report) {
                             xs.size()),
                 "time (s)", s.label, b, store.limit(s.constraint), 1.0, set);
     }
-    std::vector<std::vector<double>> negated;
-    negated.reserve(store.trajectories.size());
-    std::vector<const std::vector<double>*> ys;
-    for (const TrajectorySeries& t : store.trajectories) {
-      if (t.speed_m_s.empty() || t.altitude_m.empty()) continue;
-      std::vector<double> n;
-      for (const double v : t.speed_m_s) n.push_back(-v / 1000.0);
-      negated.push_back(std::move(n));
-      ys.push_back(&t.altitude_m);
-    }
-    std::vector<const std::vector<double>*> xs;
-    for (const auto& n : negated) xs.push_back(&n);
-    Bands b = percentile_bands(xs, ys, 300);
-    for (double& v : b.p0) v /= 1000.0;
-    for (double& v : b.p5) v /= 1000.0;
-    for (double& v : b.p50) v /= 1000.0;
-    for (double& v : b.p95) v /= 1000.0;
-    for (double& v : b.p100) v /= 1000.0;
-    BandsPlot(dir, "altitude_speed", "Altitude against speed",
-              fmt::format("Altitude percentile bands over {} stored trajectories against speed "
-                          "(each trajectory taken at the first time it slows to each speed).",
-                          xs.size()),
-              "speed (km/s)", "altitude (km)", b, std::numeric_limits<double>::quiet_NaN(), -1.0,
-              set);
+    CorridorPlot(dir, store, true, boundaries, set);
+    CorridorPlot(dir, store, false, boundaries, set);
+    GroundTrackPlot(dir, store, set);
   }
+  ConvergencePlots(dir, report, set);
+  SensitivityPlots(dir, store, report, set);
   // Solver times.
   if (store.cycles) {
     std::vector<std::pair<std::string, std::vector<double>>> series;

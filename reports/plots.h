@@ -36,13 +36,31 @@ struct PlotSet {
   std::vector<std::string> notes;
 };
 
+// A path-constraint boundary in the altitude-speed plane: the altitude at
+// which the constraint reaches its limit at each speed, on the nominal
+// mission models (cli/report_command.cc computes it from the store's
+// mission). Flight below the curve violates the limit.
+struct CorridorBoundary {
+  std::string name;  // "heat rate 1.52e+06 W/m^2", ...
+  std::vector<double> speed_m_s;
+  std::vector<double> altitude_m;
+};
+
 // Draws every plot the store allows: histogram and CDF of each margin with
 // its limit (margin 0), the miss-distance distribution, the terminal
 // footprint with its covariance ellipse, time-history percentile bands of heat
 // rate, dynamic pressure and normal load against their limits and the
 // altitude-speed envelope (from the trajectories loaded into `store`), and
 // solver-time distributions (from /cycles, and the per-trial solver columns).
-PlotSet render_plots(const Store& store, const Report& report);
+// Also: the entry corridor (altitude against speed and against time, bands
+// plus a thin fan of trials with the worst stored trial highlighted, the
+// boundaries as curves and the target altitude), the ground track, the
+// footprint in downrange/crossrange with its containment circles, the
+// convergence of each probability and key percentile with the trial count,
+// and scatter plots of each margin and the miss distance against the
+// inputs with the largest rank-regression coefficients.
+PlotSet render_plots(const Store& store, const Report& report,
+                     const std::vector<CorridorBoundary>& boundaries = {});
 
 // Runs gnuplot on `script` in directory `dir` and returns true on success;
 // `error` receives gnuplot's messages (or why it could not be started).

@@ -1,6 +1,7 @@
 #include "reports/report.h"
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -137,7 +138,104 @@ std::optional<Footprint> ComputeFootprint(const Store& store, double probability
   f.semi_major_km = std::sqrt(chi2 * l1);
   f.semi_minor_km = std::sqrt(chi2 * l2);
   f.orientation_deg = 0.5 * std::atan2(2.0 * f.cov_en, diff) / rad;
+
+  // Downrange along the target heading, crossrange to its right.
+  f.heading_deg = std::isfinite(store.target_heading_deg) ? store.target_heading_deg : 0.0;
+  const double sh = std::sin(f.heading_deg * rad);
+  const double ch = std::cos(f.heading_deg * rad);
+  for (std::size_t i = 0; i < f.count; ++i) {
+    f.downrange_km.push_back(f.east_km[i] * sh + f.north_km[i] * ch);
+    f.crossrange_km.push_back(f.east_km[i] * ch - f.north_km[i] * sh);
+  }
+  f.containment = containment_radii(f.east_km, f.north_km, std::vector<double>{0.5, 0.9, 0.99});
+  f.normality = mardia_normality(f.east_km, f.north_km, 0.05);
+  // Empirical contour: hull of the points nearest the mean in Mahalanobis
+  // distance.
+  const double det = f.cov_ee * f.cov_nn - f.cov_en * f.cov_en;
+  if (f.count >= 3 && det > 0.0) {
+    std::vector<std::pair<double, std::size_t>> by_distance;
+    for (std::size_t i = 0; i < f.count; ++i) {
+      const double de = f.east_km[i] - f.mean_east_km;
+      const double dn = f.north_km[i] - f.mean_north_km;
+      const double d = (f.cov_nn * de * de - 2.0 * f.cov_en * de * dn + f.cov_ee * dn * dn) / det;
+      by_distance.emplace_back(d, i);
+    }
+    std::sort(by_distance.begin(), by_distance.end());
+    const auto keep =
+        static_cast<std::size_t>(std::ceil(f.contour_probability * static_cast<double>(f.count)));
+    std::vector<std::pair<double, double>> inner;
+    for (std::size_t k = 0; k < keep && k < by_distance.size(); ++k) {
+      inner.emplace_back(f.east_km[by_distance[k].second], f.north_km[by_distance[k].second]);
+    }
+    f.contour_km = convex_hull(std::move(inner));
+    if (f.contour_km.size() < 3) f.contour_km.clear();
+  }
   return f;
+}
+
+// The dispersions: block of a campaign configuration, one row per entry.
+std::vector<DispersionRow> ParseDispersions(const std::string& config_yaml) {
+  std::vector<DispersionRow> rows;
+  YAML::Node root;
+  try {
+    root = YAML::Load(config_yaml);
+  } catch (const YAML::Exception&) {
+    return rows;
+  }
+  if (!root.IsMap() || !root["dispersions"]) return rows;
+  const YAML::Node d = root["dispersions"];
+  auto text = [](const YAML::Node& n) {
+    if (n.IsScalar()) return n.Scalar();
+    YAML::Emitter e;
+    e << YAML::Flow << n;
+    return std::string(e.c_str());
+  };
+  if (!d.IsMap()) {
+    rows.push_back({"(set)", text(d), "", ""});
+    return rows;
+  }
+  for (const auto& entry : d) {
+    DispersionRow r;
+    r.parameter = entry.first.as<std::string>();
+    const YAML::Node& v = entry.second;
+    if (!v.IsMap()) {
+      r.distribution = text(v);
+    } else {
+      for (const auto& field : v) {
+        const std::string key = field.first.as<std::string>();
+        if (key == "distribution") {
+          r.distribution = text(field.second);
+        } else if (key == "unit") {
+          r.unit = text(field.second);
+        } else {
+          r.parameters += (r.parameters.empty() ? "" : "; ") + key + " = " + text(field.second);
+        }
+      }
+    }
+    if (r.unit.empty()) {
+      const std::string& n = r.parameter;
+      auto ends = [&n](const std::string& suffix) {
+        return n.size() > suffix.size() &&
+               n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0;
+      };
+      r.unit = ends("_m_s") ? "m/s" : ends("_deg") ? "deg" : ends("_m") ? "m" : "";
+    }
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+// Prefix sizes at which convergence is shown: about 100 evenly spaced sizes
+// from 1 to n, n included.
+std::vector<std::size_t> ConvergenceSizes(std::size_t n) {
+  std::vector<std::size_t> out;
+  if (n == 0) return out;
+  const std::size_t steps = std::min<std::size_t>(n, 100);
+  for (std::size_t k = 1; k <= steps; ++k) {
+    const std::size_t m = (k * n + steps - 1) / steps;
+    if (out.empty() || m > out.back()) out.push_back(m);
+  }
+  return out;
 }
 
 }  // namespace
@@ -153,6 +251,11 @@ bool constraint_held(const Store& store, const std::string& constraint, std::siz
   const NumericColumn* margin = store.find("margin_" + constraint);
   if (margin == nullptr) throw ApiError("constraint_held: unknown constraint " + constraint);
   return margin->values[row] >= 0.0;  // false for NaN
+}
+
+bool percentile_supported(double percent, std::size_t count) {
+  const double n = static_cast<double>(count);
+  return n * percent / 100.0 >= 1.0 && n * (1.0 - percent / 100.0) >= 1.0;
 }
 
 const MetricSummary* Report::metric(const std::string& name) const {
@@ -306,6 +409,95 @@ Report build_report(const Store& store, const ReportOptions& options) {
     }
     report.attainability = a;
   }
+
+  // Worst trials by miss distance.
+  if (miss != nullptr) {
+    std::vector<std::size_t> rows;
+    for (std::size_t i = 0; i < store.trials(); ++i) {
+      if (!std::isnan(miss->values[i])) rows.push_back(i);
+    }
+    std::stable_sort(rows.begin(), rows.end(), [&](std::size_t a, std::size_t b) {
+      return miss->values[a] > miss->values[b];
+    });
+    report.worst_miss.margin = "miss_distance_m";
+    for (std::size_t k = 0; k < rows.size() && k < options.worst_trials; ++k) {
+      const std::size_t i = rows[k];
+      report.worst_miss.trials.push_back({store.trial_index[i], miss->values[i], store.status[i],
+                                          rerun_command(store.path, store.trial_index[i])});
+    }
+  }
+
+  // Sensitivity: regression on the inputs, and Monte Carlo filtering.
+  if (!store.inputs.empty()) {
+    std::vector<std::span<const double>> x;
+    for (const NumericColumn& input : store.inputs) x.emplace_back(input.values);
+    std::vector<std::string> outputs;
+    for (const char* c : kConstraintNames) outputs.push_back(std::string("margin_") + c);
+    if (miss != nullptr) outputs.push_back("miss_distance_m");
+    for (const std::string& name : outputs) {
+      const NumericColumn* y = store.find(name);
+      report.sensitivity.push_back({name, standardized_regression(y->values, x, false),
+                                    standardized_regression(y->values, x, true)});
+    }
+    std::vector<std::string> outcomes(std::begin(kConstraintNames), std::end(kConstraintNames));
+    outcomes.push_back("all");
+    if (miss != nullptr) outcomes.push_back("miss");
+    for (const std::string& outcome : outcomes) {
+      std::vector<bool> held(store.trials());
+      for (std::size_t i = 0; i < store.trials(); ++i) {
+        held[i] = outcome == "miss" ? (store.status[i] == 0 &&
+                                       miss->values[i] <= Attainability{}.miss_threshold_m)
+                                    : constraint_held(store, outcome, i);
+      }
+      for (const NumericColumn& input : store.inputs) {
+        report.filtering.push_back(
+            {outcome, input.name, monte_carlo_filtering(input.values, held)});
+      }
+    }
+  }
+
+  // Convergence of the probabilities and of key percentiles.
+  {
+    Convergence& cv = report.convergence;
+    cv.trials = ConvergenceSizes(store.trials());
+    std::vector<std::string> names(std::begin(kConstraintNames), std::end(kConstraintNames));
+    names.push_back("all");
+    for (const std::string& name : names) {
+      Convergence::Series series;
+      series.name = name;
+      std::size_t held = 0;
+      std::size_t row = 0;
+      for (const std::size_t n : cv.trials) {
+        for (; row < n; ++row) held += constraint_held(store, name, row) ? 1u : 0u;
+        const Interval ci = clopper_pearson(held, n, options.confidence);
+        series.value.push_back(static_cast<double>(held) / static_cast<double>(n));
+        series.lower.push_back(ci.lower);
+        series.upper.push_back(ci.upper);
+      }
+      cv.probabilities.push_back(std::move(series));
+    }
+    std::vector<std::pair<std::string, double>> keys;
+    if (miss != nullptr) {
+      keys.emplace_back("miss_distance_m", 50.0);
+      keys.emplace_back("miss_distance_m", 99.0);
+    }
+    for (const char* c : kConstraintNames) keys.emplace_back(std::string("margin_") + c, 1.0);
+    for (const auto& [metric, percent] : keys) {
+      const NumericColumn* column = store.find(metric);
+      Convergence::Series series;
+      series.name = fmt::format("{} p{}", metric, percent);
+      for (const std::size_t n : cv.trials) {
+        std::vector<double> prefix;
+        for (std::size_t i = 0; i < n; ++i) {
+          if (!std::isnan(column->values[i])) prefix.push_back(column->values[i]);
+        }
+        series.value.push_back(
+            prefix.empty() ? kNaN : percentiles(prefix, std::vector<double>{percent}).front());
+      }
+      cv.percentiles.push_back(std::move(series));
+    }
+  }
+  report.dispersions = ParseDispersions(store.config_yaml);
   return report;
 }
 
@@ -416,6 +608,94 @@ nlohmann::json report_json(const Report& report) {
   } else {
     j["attainability"] = nullptr;
   }
+
+  if (report.footprint) {
+    const Footprint& f = *report.footprint;
+    nlohmann::json radii = nlohmann::json::array();
+    for (const ContainmentRadius& c : f.containment) {
+      radii.push_back({{"probability", c.probability},
+                       {"radius_km", Number(c.radius)},
+                       {"supported", c.supported}});
+    }
+    j["footprint"]["heading_deg"] = Number(f.heading_deg);
+    j["footprint"]["containment"] = radii;
+    j["footprint"]["cep_km"] =
+        f.containment.empty() ? nlohmann::json() : Number(f.containment[0].radius);
+    j["footprint"]["normality"] = {{"test", "mardia"},
+                                   {"count", f.normality.count},
+                                   {"skewness", Number(f.normality.skewness)},
+                                   {"skewness_statistic", Number(f.normality.skewness_statistic)},
+                                   {"skewness_p_value", Number(f.normality.skewness_p_value)},
+                                   {"kurtosis", Number(f.normality.kurtosis)},
+                                   {"kurtosis_z", Number(f.normality.kurtosis_z)},
+                                   {"kurtosis_p_value", Number(f.normality.kurtosis_p_value)},
+                                   {"normal", f.normality.normal}};
+    j["footprint"]["contour_probability"] = f.contour_probability;
+  }
+
+  {
+    nlohmann::json list = nlohmann::json::array();
+    for (const WorstTrial& t : report.worst_miss.trials) {
+      list.push_back({{"trial_index", t.trial_index},
+                      {"miss_distance_m", Number(t.margin)},
+                      {"status", t.status},
+                      {"rerun", t.rerun_command}});
+    }
+    j["worst_trials_by_miss"] = list;
+  }
+
+  nlohmann::json sensitivity = nlohmann::json::object();
+  for (const Sensitivity& s : report.sensitivity) {
+    nlohmann::json src = nlohmann::json::object();
+    nlohmann::json srrc = nlohmann::json::object();
+    for (std::size_t i = 0; i < report.inputs.size() && i < s.linear.coefficients.size(); ++i) {
+      src[report.inputs[i].name] = Number(s.linear.coefficients[i]);
+      srrc[report.inputs[i].name] = Number(s.rank.coefficients[i]);
+    }
+    sensitivity[s.output] = {{"src", src},
+                             {"src_r_squared", Number(s.linear.r_squared)},
+                             {"srrc", srrc},
+                             {"srrc_r_squared", Number(s.rank.r_squared)},
+                             {"count", s.linear.count}};
+  }
+  j["sensitivity"] = sensitivity;
+
+  nlohmann::json filtering = nlohmann::json::object();
+  for (const Filtering& f : report.filtering) {
+    filtering[f.outcome][f.input] = {{"held", f.result.held},
+                                     {"broke", f.result.broke},
+                                     {"ks_distance", Number(f.result.ks.statistic)},
+                                     {"p_value", Number(f.result.ks.p_value)},
+                                     {"median_shift", Number(f.result.ks.shift)}};
+  }
+  j["filtering"] = filtering;
+
+  {
+    nlohmann::json cv;
+    cv["trials"] = report.convergence.trials;
+    nlohmann::json probabilities = nlohmann::json::object();
+    for (const Convergence::Series& s : report.convergence.probabilities) {
+      probabilities[s.name] = {{"value", s.value}, {"lower", s.lower}, {"upper", s.upper}};
+    }
+    cv["probabilities"] = probabilities;
+    nlohmann::json percentiles_json = nlohmann::json::object();
+    for (const Convergence::Series& s : report.convergence.percentiles) {
+      nlohmann::json values = nlohmann::json::array();
+      for (const double v : s.value) values.push_back(Number(v));
+      percentiles_json[s.name] = values;
+    }
+    cv["percentiles"] = percentiles_json;
+    j["convergence"] = cv;
+  }
+
+  nlohmann::json dispersions = nlohmann::json::array();
+  for (const DispersionRow& d : report.dispersions) {
+    dispersions.push_back({{"parameter", d.parameter},
+                           {"distribution", d.distribution},
+                           {"parameters", d.parameters},
+                           {"unit", d.unit}});
+  }
+  j["dispersions"] = dispersions;
   return j;
 }
 

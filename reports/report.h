@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "reports/confidence.h"
+#include "reports/sensitivity.h"
 #include "reports/statistics.h"
 #include "reports/store_reader.h"
 
@@ -130,6 +131,25 @@ struct Footprint {
   double semi_major_km = 0.0;
   double semi_minor_km = 0.0;
   double orientation_deg = 0.0;
+  // Downrange (along the target heading, clockwise from north) and
+  // crossrange (to the right of it) of each point, km: the east/north plane
+  // rotated by the heading. Equal to north/east when the store records no
+  // target heading (heading 0).
+  double heading_deg = 0.0;
+  std::vector<double> downrange_km;
+  std::vector<double> crossrange_km;
+  // Radii about the target (or the mean point) holding 50 % (CEP), 90 % and
+  // 99 % of the points, km.
+  std::vector<ContainmentRadius> containment;
+  // Mardia's test of bivariate normality at level 0.05. The normal ellipse
+  // above describes the footprint only when normality.normal; otherwise the
+  // empirical contour does.
+  NormalityTest normality;
+  // The convex hull of the contour_probability fraction of points nearest
+  // the mean in Mahalanobis distance (east_km, north_km), empty with fewer
+  // than 3 such points.
+  double contour_probability = 0.9;
+  std::vector<std::pair<double, double>> contour_km;
 };
 
 inline constexpr double kFootprintRadiusKm = 6371.0088;
@@ -151,6 +171,51 @@ struct Attainability {
   std::size_t missed = 0;
   std::size_t missed_out_of_reach = 0;
 };
+
+// Standardized regression of one output (a margin or miss_distance_m) on the
+// sampled inputs, linear and on ranks (sensitivity.h).
+struct Sensitivity {
+  std::string output;
+  RegressionResult linear;
+  RegressionResult rank;
+};
+
+// Monte Carlo filtering of one input by whether a constraint held (or, for
+// "miss", whether miss_distance_m was at most Attainability's threshold).
+struct Filtering {
+  std::string outcome;  // heat_rate, dynamic_pressure, normal_load, all, miss
+  std::string input;
+  FilteringResult result;
+};
+
+// Estimates as the campaign grew: after the first n stored trials, for each
+// n in `trials`.
+struct Convergence {
+  std::vector<std::size_t> trials;
+  struct Series {
+    std::string name;           // a constraint, or "<metric> p<percent>"
+    std::vector<double> value;  // P(held), or the percentile
+    std::vector<double> lower;  // two-sided Clopper-Pearson (probabilities only)
+    std::vector<double> upper;
+  };
+  std::vector<Series> probabilities;
+  std::vector<Series> percentiles;
+};
+
+// One configured dispersion (the campaign's dispersions: block as written).
+struct DispersionRow {
+  std::string parameter;
+  std::string distribution;
+  // Every other field as "name = value", in file order (min, max, sd, ...).
+  std::string parameters;
+  std::string unit;
+};
+
+// Whether the p-th percentile of a sample of n values lies between two order
+// statistics: n p / 100 >= 1 and n (1 - p / 100) >= 1. An unsupported
+// percentile (the 99.865th of 24 values) is the sample's extreme value, not
+// an estimate.
+bool percentile_supported(double percent, std::size_t count);
 
 struct Report {
   ReportOptions options;
@@ -181,6 +246,17 @@ struct Report {
   std::optional<Footprint> footprint;
   // Absent for stores without the lift-up columns (written before them).
   std::optional<Attainability> attainability;
+  // The largest miss distances, largest first (margin holds miss_distance_m
+  // in m); empty without the column.
+  WorstTrials worst_miss;
+  // Margins, then miss_distance_m, each against every input.
+  std::vector<Sensitivity> sensitivity;
+  // Outcomes in the order of Filtering::outcome's comment, inputs by name.
+  std::vector<Filtering> filtering;
+  Convergence convergence;
+  // The campaign's dispersions as configured (empty when config_yaml has no
+  // dispersions: block or it does not parse).
+  std::vector<DispersionRow> dispersions;
 
   const MetricSummary* metric(const std::string& name) const;
   const ConstraintResult* constraint(const std::string& name) const;

@@ -158,12 +158,15 @@ void ReadTrajectories(const h5::File& file, const std::string& path, const ReadO
       t.heat_rate_W_m2 = ReadSeries(g, "heat_rate_W_m2");
       t.dynamic_pressure_Pa = ReadSeries(g, "dynamic_pressure_Pa");
       t.normal_load_g = ReadSeries(g, "normal_load_g");
+      t.longitude_deg = ReadSeries(g, "longitude_deg");
+      t.latitude_deg = ReadSeries(g, "latitude_deg");
     } catch (const h5::Error& e) {
       Bad(path, g.path(), fmt::format("a readable trajectory group ({})", e.detail()));
     }
     const std::size_t n = t.time_s.size();
-    for (std::vector<double>* s : {&t.altitude_m, &t.speed_m_s, &t.heat_rate_W_m2,
-                                   &t.dynamic_pressure_Pa, &t.normal_load_g}) {
+    for (std::vector<double>* s :
+         {&t.altitude_m, &t.speed_m_s, &t.heat_rate_W_m2, &t.dynamic_pressure_Pa, &t.normal_load_g,
+          &t.longitude_deg, &t.latitude_deg}) {
       if (!s->empty() && s->size() != n) {
         Bad(path, g.path(), "trajectory datasets of equal length");
       }
@@ -277,6 +280,7 @@ Store read_store(const std::string& path, const ReadOptions& options) {
     store.target_altitude_m = ReadOptionalDouble(file, "target_altitude_m", path);
     store.target_longitude_deg = ReadOptionalDouble(file, "target_longitude_deg", path);
     store.target_latitude_deg = ReadOptionalDouble(file, "target_latitude_deg", path);
+    store.target_heading_deg = ReadOptionalDouble(file, "target_heading_deg", path);
 
     if (!file.IsGroup("/trials")) Bad(path, "/trials", "the group of per-trial columns");
     const h5::Group trials = file.OpenGroup("/trials");

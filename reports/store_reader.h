@@ -55,6 +55,8 @@ struct TrajectorySeries {
   std::vector<double> heat_rate_W_m2;
   std::vector<double> dynamic_pressure_Pa;
   std::vector<double> normal_load_g;
+  std::vector<double> longitude_deg;
+  std::vector<double> latitude_deg;
 };
 
 // The /cycles table: numeric columns as doubles, string columns as strings.
@@ -86,6 +88,8 @@ struct Store {
   double target_altitude_m = 0.0;
   double target_longitude_deg = 0.0;
   double target_latitude_deg = 0.0;
+  // Heading at the target, clockwise from north (NaN when not recorded).
+  double target_heading_deg = 0.0;
 
   // /trials: one entry per row, in stored order (by trial_index).
   std::vector<std::int64_t> trial_index;

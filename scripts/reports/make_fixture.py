@@ -28,10 +28,14 @@ Python. The data are drawn from a fixed seed, so the files are reproducible.
 
 import math
 import os
+import sys
 
 import numpy as np
 import scipy
 from scipy import stats
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import make_reference  # noqa: E402  (the reference implementations)
 
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests", "reports",
                    "data")
@@ -316,6 +320,34 @@ def expected_report(e, cols, cycles):
     e.add("footprint", "cov", [cov[0, 0], cov[0, 1], cov[1, 1]])
     e.add("footprint", "semi_axes", [math.sqrt(chi2 * evals[1]), math.sqrt(chi2 * evals[0])])
     e.add("footprint", "orientation_deg", angle)
+    # Containment radii about the target and Mardia's normality statistics
+    # (make_reference.py's independent implementations).
+    e.add("footprint", "radii", np.percentile(np.hypot(east, north), [50.0, 90.0, 99.0]))
+    e.add("footprint", "mardia", make_reference.mardia(east, north))
+    h = math.radians(TARGET["heading_deg"])
+    e.add("footprint", "downrange_first", east[0] * math.sin(h) + north[0] * math.cos(h))
+    e.add("footprint", "crossrange_first", east[0] * math.cos(h) - north[0] * math.sin(h))
+    # Sensitivity: standardized (rank) regression of each margin and the miss
+    # distance on the inputs, and Monte Carlo filtering by constraint.
+    names = sorted(n for n in cols if n.startswith("inputs/"))
+    x = np.column_stack([cols[n][1] for n in names])
+    for out in ["margin_" + c for c in CONSTRAINTS] + ["miss_distance_m"]:
+        y = cols[out][1]
+        for ranks in (False, True):
+            coef, r2, count = make_reference.src(y, x, ranks)
+            tag = "srrc" if ranks else "src"
+            e.add("sensitivity:" + out, tag, coef)
+            e.add("sensitivity:" + out, tag + "_r2", r2)
+            e.add("sensitivity:" + out, "count", count)
+    for c in CONSTRAINTS + ["all"]:
+        ok = held(cols, c)
+        for n in names:
+            v = cols[n][1]
+            keep = ~np.isnan(v)
+            a, b = v[keep & ok], v[keep & ~ok]
+            ks = stats.ks_2samp(a, b)
+            e.add("filtering:%s:%s" % (c, n[len("inputs/"):]), "ks",
+                  [ks.statistic, ks.pvalue, np.median(b) - np.median(a), len(a), len(b)])
 
 
 def expected_compare(e, case, base, cand, cycles, alpha=0.05):

@@ -6,10 +6,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
 
+#include "reports/store_reader.h"
 #include "tests/reports/store_fixture.h"
 
 namespace corridor::reports {
@@ -32,6 +34,27 @@ std::string ReadFile(const std::string& path) {
   s << in.rdbuf();
   return s.str();
 }
+
+// Every plot the fixture store allows (its trajectories have no longitude
+// and latitude, so there is no ground track).
+constexpr const char* kPlotIds[] = {"margin_heat_rate",
+                                    "margin_dynamic_pressure",
+                                    "margin_normal_load",
+                                    "footprint",
+                                    "history_heat_rate",
+                                    "history_dynamic_pressure",
+                                    "history_normal_load",
+                                    "altitude_speed",
+                                    "altitude_time",
+                                    "convergence_probability",
+                                    "convergence_percentiles",
+                                    "scatter_margin_heat_rate",
+                                    "scatter_margin_dynamic_pressure",
+                                    "scatter_margin_normal_load",
+                                    "scatter_miss_distance_m",
+                                    "solver_cycles",
+                                    "solver_trials",
+                                    "miss_distance"};
 
 class Commands : public ::testing::Test {
  protected:
@@ -111,16 +134,13 @@ TEST_F(Commands, ReportOutWritesHtmlJsonAndCsv) {
   if (RunCommand("command -v gnuplot >/dev/null").exit_code != 0) {
     GTEST_SKIP() << "gnuplot is not installed: the page has no plots";
   }
-  for (const char* id :
-       {"margin_heat_rate", "margin_dynamic_pressure", "margin_normal_load", "footprint",
-        "history_heat_rate", "history_dynamic_pressure", "history_normal_load", "altitude_speed",
-        "solver_cycles", "solver_trials", "miss_distance"}) {
+  for (const char* id : kPlotIds) {
     EXPECT_NE(html.find(std::string("id=\"plot-") + id + "\""), std::string::npos) << id;
   }
   const std::regex svg("<svg[\\s>]");
   EXPECT_EQ(
       std::distance(std::sregex_iterator(html.begin(), html.end(), svg), std::sregex_iterator()),
-      11);
+      std::ssize(kPlotIds));
 }
 
 TEST_F(Commands, ReportOnBadInputExitsTwoAndWritesNothing) {
@@ -248,8 +268,7 @@ TEST_F(Commands, HtmlRendersInHeadlessChromiumWithItsPlots) {
   // The browser parsed the page into a DOM with every plot as an SVG element
   // holding drawn paths.
   EXPECT_NE(dom.find("<h1>Corridor campaign report</h1>"), std::string::npos);
-  for (const char* id :
-       {"margin_heat_rate", "footprint", "history_heat_rate", "altitude_speed", "solver_cycles"}) {
+  for (const char* id : kPlotIds) {
     const std::size_t at = dom.find(std::string("id=\"plot-") + id + "\"");
     ASSERT_NE(at, std::string::npos) << id;
     const std::size_t svg = dom.find("<svg", at);
@@ -261,7 +280,177 @@ TEST_F(Commands, HtmlRendersInHeadlessChromiumWithItsPlots) {
   }
   const std::regex svg("<svg[\\s>]");
   EXPECT_EQ(
-      std::distance(std::sregex_iterator(dom.begin(), dom.end(), svg), std::sregex_iterator()), 11);
+      std::distance(std::sregex_iterator(dom.begin(), dom.end(), svg), std::sregex_iterator()),
+      std::ssize(kPlotIds));
+  // The review tables: footprint radii and normality, sensitivity,
+  // filtering, worst trials by miss, unsupported percentiles.
+  for (const char* text : {"CEP (50 %)", "Normality of the footprint (Mardia", "SRC / SRRC",
+                           "Monte Carlo filtering", "(largest first)", "class=\"unsupported\"",
+                           "Convergence with the trial count", "Entry corridor"}) {
+    EXPECT_NE(dom.find(text), std::string::npos) << text;
+  }
+  // The same page printed to PDF by `corridor report --pdf`.
+  const std::string pdf_out = *dir_ / "pdf-out";
+  ASSERT_EQ(RunCommand("CORRIDOR_CHROMIUM=" + Quote(browser) + " " +
+                       Corridor("report " + Quote(*dir_ / "base.h5") + " --out " + Quote(pdf_out) +
+                                " --pdf"))
+                .exit_code,
+            0);
+  const std::string pdf = ReadFile(pdf_out + "/report.pdf");
+  EXPECT_EQ(pdf.substr(0, 5), "%PDF-");
+  EXPECT_GT(pdf.size(), 10000u);
+}
+
+// Sequential stopping and the nightly job on small open-loop campaigns of
+// the shipped mission, with limits moved so that the outcome is clear: every
+// trial breaks the heat-rate limit ("broken"), or every trial holds every
+// limit ("clean").
+class Sequential : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new ScratchDir();
+    const std::string source = CORRIDOR_SOURCE_DIR;
+    const std::string mission = ReadFile(source + "/configs/missions/rlv-entry.yaml");
+    auto variant = [&](const std::string& name, const std::string& heat, const std::string& q,
+                       const std::string& n) {
+      std::string text = std::regex_replace(mission, std::regex("heat_rate_W_m2: [0-9.e+]+"),
+                                            "heat_rate_W_m2: " + heat);
+      text = std::regex_replace(text, std::regex("dynamic_pressure_Pa: [0-9.e+]+"),
+                                "dynamic_pressure_Pa: " + q);
+      text =
+          std::regex_replace(text, std::regex("normal_load_g: [0-9.e+]+"), "normal_load_g: " + n);
+      std::ofstream(*dir_ / (name + "-mission.yaml")) << text;
+      std::ofstream(*dir_ / (name + ".yaml"))
+          << "name: " << name << "\nmission: " << name << "-mission.yaml\n"
+          << "guidance:\n  mode: open-loop\n  bank_deg: 40.0\ntrials: 200\nseed: 7\n"
+          << "dispersions:\n"
+             "  initial_altitude_m: {distribution: uniform, min: -200, max: 200}\n"
+             "  density: {distribution: uniform, min: -5, max: 5, unit: percent}\n"
+             "  cl: {distribution: uniform, min: -5, max: 5, unit: percent}\n"
+          << "retention: {every: 10}\n";
+    };
+    variant("broken", "1.0e5", "1.0e9", "100.0");
+    variant("clean", "1.0e9", "1.0e9", "100.0");
+    std::ofstream(*dir_ / "gate.yaml") << "confidence: 0.90\n"
+                                          "criteria:\n"
+                                          "  - constraint: all\n"
+                                          "    probability_at_least: 0.90\n"
+                                          "  - metric: status\n"
+                                          "    statistic: nonzero\n"
+                                          "    at_most: 0\n";
+    std::ofstream(*dir_ / "strict.yaml") << "confidence: 0.90\n"
+                                            "criteria:\n"
+                                            "  - constraint: all\n"
+                                            "    probability_at_least: 0.90\n"
+                                            "  - metric: miss_distance_m\n"
+                                            "    statistic: max\n"
+                                            "    at_most: 1\n";
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  // Runs a campaign with --stop-when-decided gate.yaml; returns stdout and
+  // the exit code.
+  static testing::CommandResult Run(const std::string& name, const std::string& out, int trials) {
+    return RunCommand(Corridor("run " + Quote(*dir_ / (name + ".yaml")) + " --out " +
+                               Quote(*dir_ / out) + " --threads 1 --quiet --trials " +
+                               std::to_string(trials) + " --stop-when-decided " +
+                               Quote(*dir_ / "gate.yaml")));
+  }
+  static std::string Attribute(const std::string& store, const std::string& name) {
+    return RunCommand("/usr/bin/python3 -c " +
+                      Quote("import h5py,sys; v=h5py.File(sys.argv[1],'r').attrs[sys.argv[2]]; "
+                            "print(v.decode() if isinstance(v, bytes) else v)") +
+                      " " + Quote(*dir_ / store) + " " + name + " 2>/dev/null")
+        .out;
+  }
+  static ScratchDir* dir_;
+};
+
+ScratchDir* Sequential::dir_ = nullptr;
+
+bool HaveH5py() {
+  return RunCommand("/usr/bin/python3 -c 'import h5py' 2>/dev/null").exit_code == 0;
+}
+
+TEST_F(Sequential, ABrokenLimitStopsTheCampaignAfterAFewTrials) {
+  const auto r = Run("broken", "broken.h5", 200);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("gate decided: fails"), std::string::npos) << r.out;
+  const Store store = read_store(*dir_ / "broken.h5");
+  EXPECT_LT(store.trials(), 20u);
+  EXPECT_EQ(store.complete, std::optional<bool>(false));
+  if (!HaveH5py()) GTEST_SKIP() << "h5py is not installed: stop attributes not read";
+  EXPECT_EQ(Attribute("broken.h5", "stop_decision"), "fails\n");
+  EXPECT_LE(std::stoi(Attribute("broken.h5", "stop_decided_at_trials")), 5);
+  EXPECT_NE(Attribute("broken.h5", "stop_rule").find("beta-binomial mixture"), std::string::npos);
+}
+
+TEST_F(Sequential, ACleanCampaignRunsUntilDemonstratedOrTheBudgetEnds) {
+  // Every trial holds: the rule demonstrates P >= 0.9 at 90 % after 28
+  // trials (the closed form of sequential.h); a budget of 10 ends first.
+  const auto short_run = Run("clean", "clean-10.h5", 10);
+  ASSERT_EQ(short_run.exit_code, 0) << short_run.out;
+  EXPECT_NE(short_run.out.find("not decided"), std::string::npos) << short_run.out;
+  const Store small = read_store(*dir_ / "clean-10.h5");
+  EXPECT_EQ(small.trials(), 10u);
+  EXPECT_EQ(small.complete, std::optional<bool>(true));
+  const auto long_run = Run("clean", "clean-80.h5", 80);
+  ASSERT_EQ(long_run.exit_code, 0) << long_run.out;
+  EXPECT_NE(long_run.out.find("gate decided: holds after 28 trials"), std::string::npos)
+      << long_run.out;
+  const Store stopped = read_store(*dir_ / "clean-80.h5");
+  EXPECT_GE(stopped.trials(), 28u);
+  EXPECT_LT(stopped.trials(), 80u);
+  if (!HaveH5py()) GTEST_SKIP() << "h5py is not installed: stop attributes not read";
+  EXPECT_EQ(Attribute("clean-10.h5", "stop_decision"), "undecided\n");
+  EXPECT_EQ(Attribute("clean-80.h5", "stop_decision"), "holds\n");
+  EXPECT_EQ(Attribute("clean-80.h5", "stop_decided_at_trials"), "28\n");
+}
+
+TEST_F(Sequential, StopWhenDecidedRejectsResumeAndStatisticOnlyCriteria) {
+  std::ofstream(*dir_ / "stats-only.yaml")
+      << "criteria:\n  - metric: miss_distance_m\n    statistic: max\n    at_most: 1\n";
+  const std::string base = "run " + Quote(*dir_ / "clean.yaml") + " --quiet --out " +
+                           Quote(*dir_ / "never.h5") + " --stop-when-decided ";
+  EXPECT_EQ(RunCommand(Corridor(base + Quote(*dir_ / "stats-only.yaml"))).exit_code, 2);
+  EXPECT_EQ(RunCommand(Corridor(base + Quote(*dir_ / "gate.yaml") + " --resume")).exit_code, 2);
+  EXPECT_FALSE(fs::exists(*dir_ / "never.h5"));
+}
+
+TEST_F(Sequential, NightlyJobRunsChecksComparesReportsAndPromotes) {
+  const std::string script = std::string(CORRIDOR_SOURCE_DIR) + "/scripts/nightly/nightly.sh";
+  auto nightly = [&](const std::string& criteria, const std::string& out) {
+    return RunCommand("bash " + Quote(script) + " --corridor " + Quote(CORRIDOR_BINARY) +
+                      " --campaign " + Quote(*dir_ / "clean.yaml") + " --criteria " +
+                      Quote(*dir_ / criteria) + " --baseline-dir " + Quote(*dir_ / "baseline") +
+                      " --out " + Quote(*dir_ / out) + " --trials 60 --threads 1 2>&1");
+  };
+  // First night: no baseline yet; accepted and promoted.
+  const auto first = nightly("gate.yaml", "night1");
+  ASSERT_EQ(first.exit_code, 0) << first.out;
+  EXPECT_NE(first.out.find("ACCEPTED"), std::string::npos);
+  EXPECT_TRUE(fs::exists(*dir_ / "baseline/campaign.h5"));
+  EXPECT_TRUE(fs::exists(*dir_ / "night1/junit.xml"));
+  EXPECT_TRUE(fs::exists(*dir_ / "night1/report/report.html"));
+  EXPECT_NE(ReadFile(*dir_ / "night1/junit.xml").find("<testsuite"), std::string::npos);
+  // Second night: compared with the accepted baseline (the same campaign and
+  // seed, so no regression) and promoted again.
+  const auto second = nightly("gate.yaml", "night2");
+  ASSERT_EQ(second.exit_code, 0) << second.out;
+  const nlohmann::json compare = nlohmann::json::parse(ReadFile(*dir_ / "night2/compare.json"));
+  EXPECT_EQ(compare["regressions"], 0);
+  EXPECT_TRUE(compare["campaign_differences"].empty());
+  const std::string accepted = ReadFile(*dir_ / "baseline/accepted.txt");
+  EXPECT_NE(accepted.find("night2"), std::string::npos);
+  // Third night: a criterion fails; rejected, and the baseline is kept.
+  const auto third = nightly("strict.yaml", "night3");
+  EXPECT_EQ(third.exit_code, 1) << third.out;
+  EXPECT_NE(third.out.find("REJECTED"), std::string::npos);
+  EXPECT_EQ(ReadFile(*dir_ / "baseline/accepted.txt"), accepted);
+  EXPECT_NE(ReadFile(*dir_ / "night3/junit.xml").find("<failure"), std::string::npos);
+  if (RunCommand("command -v chromium >/dev/null 2>&1").exit_code == 0) {
+    EXPECT_GT(fs::file_size(*dir_ / "night1/report/report.pdf"), 1000u);
+  }
 }
 
 }  // namespace

@@ -154,5 +154,29 @@ TEST(Compare, HolmAdjustment) {
   EXPECT_TRUE(holm_adjust({}).empty());
 }
 
+TEST(Compare, CampaignDifferencesNameGuidanceMissionAndDispersions) {
+  Store a;
+  a.guidance = "offline";
+  a.mission_yaml = "name: m  # comment\nlimits: {heat_rate_W_m2: 1.52e6}\n";
+  a.config_yaml =
+      "guidance:\n  mode: offline\ndispersions:\n  density: {distribution: uniform, min: -5, "
+      "max: 5, unit: percent}\nseed: 1\n";
+  Store b = a;
+  b.mission_yaml = "name: m\nlimits:\n  heat_rate_W_m2: 1.52e6\n";  // same YAML, other layout
+  b.config_yaml = a.config_yaml + "trials: 10\n";                   // seed/trials do not count
+  EXPECT_TRUE(campaign_differences(a, b).empty());
+  Store c = a;
+  c.guidance = "online";
+  c.mission_yaml = "name: m\nlimits: {heat_rate_W_m2: 1.4e6}\n";
+  c.config_yaml =
+      "guidance:\n  mode: online\ndispersions:\n  density: {distribution: uniform, min: -10, "
+      "max: 10, unit: percent}\n";
+  const std::vector<std::string> d = campaign_differences(a, c);
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_NE(d[0].find("guidance differs: baseline offline, candidate online"), std::string::npos);
+  EXPECT_NE(d[1].find("mission differs"), std::string::npos);
+  EXPECT_NE(d[2].find("dispersions differ"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace corridor::reports

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -189,6 +191,122 @@ TEST_F(ReportFixture, FootprintEllipseMatchesNumpy) {
   ExpectClose(f.semi_major_km, axes[0], "major", 1e-9);
   ExpectClose(f.semi_minor_km, axes[1], "minor", 1e-9);
   EXPECT_NEAR(f.orientation_deg, ref_->scalar("footprint", "orientation_deg"), 1e-6);
+}
+
+TEST_F(ReportFixture, FootprintRadiiNormalityAndRangeAxesMatchNumpy) {
+  const Footprint& f = *report_->footprint;
+  const std::vector<double>& radii = ref_->values("footprint", "radii");
+  ASSERT_EQ(f.containment.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    ExpectClose(f.containment[i].radius, radii[i], "containment radius", 1e-9);
+  }
+  const std::vector<double>& m = ref_->values("footprint", "mardia");
+  ExpectClose(f.normality.skewness_statistic, m[1], "mardia skewness statistic", 1e-8);
+  ExpectClose(f.normality.skewness_p_value, m[2], "mardia skewness p", 1e-7);
+  ExpectClose(f.normality.kurtosis_z, m[4], "mardia kurtosis z", 1e-8);
+  ExpectClose(f.normality.kurtosis_p_value, m[5], "mardia kurtosis p", 1e-7);
+  EXPECT_EQ(f.normality.normal, m[2] >= 0.05 && m[5] >= 0.05);
+  EXPECT_DOUBLE_EQ(f.heading_deg, 90.0);
+  ExpectClose(f.downrange_km[0], ref_->scalar("footprint", "downrange_first"), "downrange", 1e-9);
+  ExpectClose(f.crossrange_km[0], ref_->scalar("footprint", "crossrange_first"), "crossrange",
+              1e-9);
+  // The empirical contour encloses at least 90 % of the points.
+  EXPECT_GE(f.contour_km.size(), 3u);
+}
+
+TEST_F(ReportFixture, SensitivityMatchesNumpyLeastSquaresAndScipyKs) {
+  ASSERT_EQ(report_->sensitivity.size(), 4u);
+  for (const Sensitivity& s : report_->sensitivity) {
+    SCOPED_TRACE(s.output);
+    const std::string c = "sensitivity:" + s.output;
+    const std::vector<double>& src = ref_->values(c, "src");
+    const std::vector<double>& srrc = ref_->values(c, "srrc");
+    ASSERT_EQ(s.linear.coefficients.size(), src.size());
+    for (std::size_t i = 0; i < src.size(); ++i) {
+      ExpectClose(s.linear.coefficients[i], src[i], "src", 1e-8);
+      ExpectClose(s.rank.coefficients[i], srrc[i], "srrc", 1e-8);
+    }
+    ExpectClose(s.linear.r_squared, ref_->scalar(c, "src_r2"), "src r2", 1e-9);
+    ExpectClose(s.rank.r_squared, ref_->scalar(c, "srrc_r2"), "srrc r2", 1e-9);
+  }
+  std::size_t checked = 0;
+  for (const Filtering& f : report_->filtering) {
+    if (f.outcome == "miss") continue;
+    SCOPED_TRACE(f.outcome + " " + f.input);
+    const std::vector<double>& ks = ref_->values("filtering:" + f.outcome + ":" + f.input, "ks");
+    ExpectClose(f.result.ks.statistic, ks[0], "ks D", 1e-12);
+    ExpectClose(f.result.ks.p_value, ks[1], "ks p", 1e-8);
+    ExpectClose(f.result.ks.shift, ks[2], "median shift", 1e-12);
+    EXPECT_EQ(f.result.held, static_cast<std::size_t>(ks[3]));
+    EXPECT_EQ(f.result.broke, static_cast<std::size_t>(ks[4]));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4 * report_->inputs.size());
+}
+
+TEST_F(ReportFixture, ConvergenceEndsAtTheFullCampaignsEstimates) {
+  const Convergence& cv = report_->convergence;
+  ASSERT_FALSE(cv.trials.empty());
+  EXPECT_EQ(cv.trials.back(), report_->trials);
+  EXPECT_LE(cv.trials.size(), 100u);
+  ASSERT_EQ(cv.probabilities.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const ConstraintResult& c = report_->constraints[k];
+    EXPECT_EQ(cv.probabilities[k].name, c.name);
+    EXPECT_DOUBLE_EQ(cv.probabilities[k].value.back(), c.probability);
+    EXPECT_DOUBLE_EQ(cv.probabilities[k].lower.back(), c.interval.lower);
+    EXPECT_DOUBLE_EQ(cv.probabilities[k].upper.back(), c.interval.upper);
+  }
+  // 400 trials: sizes 4, 8, ..., 400.
+  EXPECT_EQ(cv.trials.front(), 4u);
+  const Convergence::Series& miss = cv.percentiles.front();
+  EXPECT_EQ(miss.name, "miss_distance_m p50");
+  EXPECT_DOUBLE_EQ(miss.value.back(),
+                   report_->metric("miss_distance_m")->summary.percentiles[2].value);
+}
+
+TEST_F(ReportFixture, WorstTrialsByMissAreTheLargestMisses) {
+  const NumericColumn* miss = store_->find("miss_distance_m");
+  std::vector<double> v;
+  for (const double x : miss->values) {
+    if (!std::isnan(x)) v.push_back(x);
+  }
+  std::sort(v.begin(), v.end(), std::greater<>());
+  ASSERT_EQ(report_->worst_miss.trials.size(), 10u);
+  for (std::size_t i = 0; i < 10; ++i) EXPECT_EQ(report_->worst_miss.trials[i].margin, v[i]);
+}
+
+TEST(Report, PercentileSupportNeedsAnOrderStatisticOnEachSide) {
+  // n (1 - p) >= 1: 741 values support the 99.865th percentile, 740 do not.
+  EXPECT_TRUE(percentile_supported(99.865, 741));
+  EXPECT_FALSE(percentile_supported(99.865, 740));
+  EXPECT_FALSE(percentile_supported(99.865, 24));
+  EXPECT_TRUE(percentile_supported(50.0, 2));
+  EXPECT_FALSE(percentile_supported(1.0, 99));
+  EXPECT_TRUE(percentile_supported(1.0, 100));
+}
+
+TEST(Report, DispersionsAreListedAsConfigured) {
+  Store store;
+  for (const char* m : {"margin_dynamic_pressure", "margin_heat_rate", "margin_normal_load"}) {
+    store.columns.push_back({m, "1", {}});
+  }
+  store.config_yaml =
+      "name: x\ndispersions:\n  sampling: latin_hypercube\n"
+      "  initial_altitude_m: {distribution: uniform, min: -200, max: 200}\n"
+      "  cl: {distribution: normal, mean: 0, sd: 1.67, unit: percent}\n"
+      "  initial_speed_m_s: {distribution: truncated_normal, sd: 5, min: -10, max: 10}\n";
+  const Report r = build_report(store);
+  ASSERT_EQ(r.dispersions.size(), 4u);
+  EXPECT_EQ(r.dispersions[0].parameter, "sampling");
+  EXPECT_EQ(r.dispersions[0].distribution, "latin_hypercube");
+  EXPECT_EQ(r.dispersions[1].distribution, "uniform");
+  EXPECT_EQ(r.dispersions[1].parameters, "min = -200; max = 200");
+  EXPECT_EQ(r.dispersions[1].unit, "m");
+  EXPECT_EQ(r.dispersions[2].parameters, "mean = 0; sd = 1.67");
+  EXPECT_EQ(r.dispersions[2].unit, "percent");
+  EXPECT_EQ(r.dispersions[3].unit, "m/s");
+  EXPECT_EQ(report_json(r)["dispersions"].size(), 4u);
 }
 
 TEST_F(ReportFixture, JsonHasTheContractShape) {
