@@ -226,6 +226,11 @@ void PrintSummary(const reports::Report& r) {
     std::cout << fmt::format("\nworst {:<24} {:.6g} (trial {}): {}", w.margin, t.margin,
                              t.trial_index, t.rerun_command);
   }
+  if (!r.worst_miss.trials.empty()) {
+    const reports::WorstTrial& t = r.worst_miss.trials.front();
+    std::cout << fmt::format("\nworst {:<24} {:.4g} km (trial {}): {}", "miss_distance_m",
+                             t.margin / 1e3, t.trial_index, t.rerun_command);
+  }
   std::cout << "\n";
 }
 

@@ -16,6 +16,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// The most footprint points Mardia's test uses (report.h, Footprint).
+constexpr std::size_t kMaxNormalityPoints = 5000;
+
 // A JSON number, or null when it is not finite.
 nlohmann::json Number(double v) {
   if (!std::isfinite(v)) return nullptr;
@@ -148,7 +151,20 @@ std::optional<Footprint> ComputeFootprint(const Store& store, double probability
     f.crossrange_km.push_back(f.east_km[i] * ch - f.north_km[i] * sh);
   }
   f.containment = containment_radii(f.east_km, f.north_km, std::vector<double>{0.5, 0.9, 0.99});
-  f.normality = mardia_normality(f.east_km, f.north_km, 0.05);
+  // Mardia's skewness costs n^2: above kMaxNormalityPoints the test runs on
+  // an evenly spread subsample of that size.
+  if (f.count <= kMaxNormalityPoints) {
+    f.normality = mardia_normality(f.east_km, f.north_km, 0.05);
+  } else {
+    std::vector<double> east;
+    std::vector<double> north;
+    for (std::size_t k = 0; k < kMaxNormalityPoints; ++k) {
+      const std::size_t i = k * (f.count - 1) / (kMaxNormalityPoints - 1);
+      east.push_back(f.east_km[i]);
+      north.push_back(f.north_km[i]);
+    }
+    f.normality = mardia_normality(east, north, 0.05);
+  }
   // Empirical contour: hull of the points nearest the mean in Mahalanobis
   // distance.
   const double det = f.cov_ee * f.cov_nn - f.cov_en * f.cov_en;

@@ -141,9 +141,10 @@ struct Footprint {
   // Radii about the target (or the mean point) holding 50 % (CEP), 90 % and
   // 99 % of the points, km.
   std::vector<ContainmentRadius> containment;
-  // Mardia's test of bivariate normality at level 0.05. The normal ellipse
-  // above describes the footprint only when normality.normal; otherwise the
-  // empirical contour does.
+  // Mardia's test of bivariate normality at level 0.05 (on 5000 evenly
+  // spread points when there are more). The normal ellipse above describes
+  // the footprint only when normality.normal; otherwise the empirical
+  // contour does.
   NormalityTest normality;
   // The convex hull of the contour_probability fraction of points nearest
   // the mean in Mahalanobis distance (east_km, north_km), empty with fewer

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "core/common/error.h"
@@ -75,9 +76,15 @@ TEST(SequentialCriterion, RealizedErrorStaysUnderNominalWithRepeatedLooks) {
   constexpr double kAlpha = 0.05;
   const double slack = 3.0 * std::sqrt(kAlpha * (1 - kAlpha) / kSequences);
   const Rates at_target = RealizedRates(0.9, 0.9, kAlpha, kSequences, 2000, 1);
+  const Rates below = RealizedRates(0.895, 0.9, kAlpha, kSequences, 2000, 2);
+  const Rates high = RealizedRates(0.9973, 0.9973, kAlpha, kSequences, 3000, 3);
   EXPECT_LE(at_target.holds + at_target.fails, kAlpha + slack);
-  EXPECT_LE(RealizedRates(0.895, 0.9, kAlpha, kSequences, 2000, 2).holds, kAlpha + slack);
-  EXPECT_LE(RealizedRates(0.9973, 0.9973, kAlpha, kSequences, 3000, 3).fails, kAlpha + slack);
+  EXPECT_LE(below.holds, kAlpha + slack);
+  EXPECT_LE(high.fails, kAlpha + slack);
+  // The measured rates, for docs/reports.md.
+  RecordProperty("p_0.9_target_0.9_decided", std::to_string(at_target.holds + at_target.fails));
+  RecordProperty("p_0.895_target_0.9_holds", std::to_string(below.holds));
+  RecordProperty("p_0.9973_target_0.9973_fails", std::to_string(high.fails));
 }
 
 // The same looks with a fixed-size Clopper-Pearson test recomputed every 20
@@ -101,6 +108,7 @@ TEST(SequentialCriterion, NaiveRepeatedClopperPearsonExceedsNominal) {
     }
   }
   EXPECT_GT(static_cast<double>(decided) / kSequences, 0.1);
+  RecordProperty("naive_decided", std::to_string(static_cast<double>(decided) / kSequences));
 }
 
 TEST(SequentialCriterion, ClearViolationStopsWithinAFewTrials) {
