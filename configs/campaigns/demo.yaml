@@ -7,7 +7,7 @@
 #   corridor run configs/campaigns/demo.yaml --out out/demo.h5
 #   corridor report out/demo.h5 --out out/demo-report
 #
-# Schema: README.md ("Campaign files").
+# Schema: docs/file-formats.md ("Campaign files").
 name: demo
 description: >
   Table 6.1 dispersions (uniform over the stated ranges), offline tracking

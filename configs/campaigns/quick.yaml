@@ -1,10 +1,10 @@
-# The quick default campaign (the README's first command): 100 open-loop
+# The quick campaign (the README's tour): 100 open-loop
 # trials of the seed's Table 6.1 dispersions (every parameter uniform over its
 # stated range) flown at a constant bank angle. Finishes in seconds.
 #
 #   corridor run configs/campaigns/quick.yaml --out quick.h5
 #
-# Schema: montecarlo/README.md.
+# Schema: docs/file-formats.md ("Campaign files").
 name: quick
 description: >
   Table 6.1 dispersions, open loop at a constant 40 deg bank: a fast check of

@@ -4,7 +4,7 @@
 #
 #   corridor run configs/campaigns/table6-1-offline.yaml --out table6-1-offline.h5
 #
-# Schema: README.md ("Campaign files").
+# Schema: docs/file-formats.md ("Campaign files").
 name: table6-1-offline
 description: >
   Table 6.1 initial-state, density, CL and CD dispersions, offline tracking

@@ -4,7 +4,7 @@
 #
 #   corridor run configs/campaigns/table6-1-online.yaml --out table6-1-online.h5
 #
-# Schema: README.md ("Campaign files").
+# Schema: docs/file-formats.md ("Campaign files").
 name: table6-1-online
 description: >
   Table 6.1 initial-state, density, CL and CD dispersions, online tracking

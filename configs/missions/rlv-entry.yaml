@@ -1,6 +1,6 @@
 # The benchmark RLV entry mission (Wang 2018, Table 5.1 and section 5.6), as
-# restated in shared/reference/rlv-entry-benchmark.md. SI units and degrees;
-# every key carries its unit. Schema: see README.md, "Mission files".
+# stated in docs/benchmark.md. SI units and degrees;
+# every key carries its unit. Schema: docs/file-formats.md, "Mission files".
 name: rlv-entry
 description: >
   Reusable launch vehicle entry from 100 km to the terminal area energy
@@ -49,7 +49,7 @@ limits:
   # 1520 kW/m^2, not Table 5.1's 1500: with US76 and kQ = 1.65e-4 even full
   # lift up (bank 0) peaks at about 1513.7 kW/m^2 near t = 223 s, so 1500 is
   # infeasible; at 1520 the limit still binds on the first heat pulse as in
-  # the seed (see shared/reference/rlv-entry-benchmark.md).
+  # the seed (see docs/benchmark.md).
   heat_rate_W_m2: 1.52e6
   dynamic_pressure_Pa: 18000.0
   normal_load_g: 2.5
@@ -64,7 +64,7 @@ plant:
   altitude_floor_m: 0.0         # open-loop flights stop at the ground
   actuator_time_constant_s: 0.5 # bank actuator: rate-limited first-order lag with feed-forward
 
-optimizer:                      # trajectory optimization (corridor optimize); see README "SCP"
+optimizer:                      # trajectory optimization (corridor optimize); see docs/scp-details.md
   objective: min-final-speed    # min-final-speed | max-final-speed | min-heat-load
   algorithm: basic              # basic | line-search | trust-region
   nodes: 200                    # N intervals (N + 1 nodes), 8 s steps

@@ -1,7 +1,7 @@
 #pragma once
 // A mission file: the vehicle, planet and atmosphere, the entry state, the
 // target, the flight time, the limits and the plant's integration settings.
-// See README.md ("Mission files") for the schema; configs/missions/ holds the
+// See docs/file-formats.md ("Mission files") for the schema; configs/missions/ holds the
 // shipped examples.
 
 #include <memory>
