@@ -50,7 +50,8 @@ target_link_libraries(corridor_core INTERFACE
 
 corridor_add_library(corridor_dispersions dispersions PUBLIC_DEPS corridor_common Corridor::BoostMath)
 corridor_add_library(corridor_montecarlo montecarlo
-  PUBLIC_DEPS corridor_core corridor_dispersions PRIVATE_DEPS TBB::tbb)
+  PUBLIC_DEPS corridor_core corridor_dispersions nlohmann_json::nlohmann_json
+  PRIVATE_DEPS TBB::tbb)
 if(CORRIDOR_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
   target_link_libraries(corridor_montecarlo PRIVATE MPI::MPI_C)

@@ -17,6 +17,7 @@
 #include "core/scp/verification.h"
 #include "dispersions/dispersion_set.h"
 #include "montecarlo/campaign.h"
+#include "montecarlo/record.h"
 
 namespace corridor::cli {
 namespace {
@@ -51,17 +52,7 @@ std::uint64_t ParseSeed(const std::string& text) {
 
 nlohmann::json CyclesJson(const std::vector<guidance::CycleRecord>& cycles) {
   nlohmann::json out = nlohmann::json::array();
-  for (const guidance::CycleRecord& c : cycles) {
-    out.push_back({{"cycle", c.cycle},
-                   {"time_s", c.time_s},
-                   {"reference_solve_s", c.reference_solve_s},
-                   {"reference_iterations", c.reference_iterations},
-                   {"reference_status", c.reference_status},
-                   {"tracking_solve_s", c.tracking_solve_s},
-                   {"tracking_iterations", c.tracking_iterations},
-                   {"tracking_status", c.tracking_status},
-                   {"fallback", c.fallback}});
-  }
+  for (const guidance::CycleRecord& c : cycles) out.push_back(montecarlo::CycleJson(c));
   return out;
 }
 

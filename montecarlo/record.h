@@ -1,23 +1,18 @@
 #pragma once
-// One finished trial as the store keeps it, its binary encoding, and the
-// append-only journal the runner commits trials to.
+// One finished trial as the store keeps it, and its binary encoding.
 //
-// The journal (`<store>.journal`) is the campaign's crash-safe record. It is
-// a header record followed by one record per committed trial, in trial_index
-// order. Each record is framed as
-//   u32 magic 0x43524a31 ("CRJ1"), u32 kind, u64 payload bytes, payload,
-//   u64 FNV-1a hash of the payload
-// in the machine's native byte order (the journal is a private working file
-// of one machine, never a product format). A record is committed once its
-// bytes have been handed to the operating system with write(2): it survives
-// the death of the process (kill -9) from then on, and a power loss once the
-// journal has been fsync'ed at the next checkpoint. A record cut short by a
-// crash fails its frame or hash check; readers stop at the last whole record
-// and resume truncates the file there.
+// Each record is declared once, as a table of fields (name, unit, where the
+// value lives): TrialFields() and TrialDoubleColumns() for a row of /trials,
+// CycleFields() for a row of /cycles. The binary encoding, the store writer
+// and reader (montecarlo/store.h) and the JSON of a cycle are driven by these
+// tables, so a field added to a table appears everywhere at once. The
+// journal the runner commits encoded records to is in montecarlo/journal.h.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/guidance/guidance.h"
@@ -25,12 +20,46 @@
 
 namespace corridor::montecarlo {
 
-// The double columns of /trials, in store order, with their units.
+// Where a field lives in a record of type R: a data member of one of the
+// element types a store column can hold. A bool is stored as a uint8 (0 or 1).
+template <class R>
+using FieldMember =
+    std::variant<std::int64_t R::*, std::int32_t R::*, double R::*, std::string R::*, bool R::*>;
+
+// One field of a record of type R.
+template <class R>
+struct RecordField {
+  const char* name;   // the store column's name and the JSON key
+  const char* units;  // the column's `units` attribute, or nullptr for none
+  bool timing;        // a timing, which legitimately differs between runs
+  FieldMember<R> member;
+};
+
+// Calls `f` with the field's value in `record`: a reference of the member's
+// type, const when `record` is const.
+template <class R, class Record, class F>
+void VisitField(const RecordField<R>& field, Record& record, F&& f) {
+  std::visit([&](auto member) { f(record.*member); }, field.member);
+}
+
+struct TrialRecord;
+
+// A double column of /trials: its value in a trial's `values`, in this
+// table's order, is taken from the flown trial's outcome by `of`.
 struct DoubleColumn {
   const char* name;
   const char* units;
+  bool timing;
+  double (*of)(const guidance::TrialOutcome& outcome);
 };
+
+// The non-double fields of a /trials row, in encoding order.
+const std::vector<RecordField<TrialRecord>>& TrialFields();
+// The double columns of /trials, in `TrialRecord::values` order.
 const std::vector<DoubleColumn>& TrialDoubleColumns();
+// The fields of a /cycles row (the row's owner, /cycles/trial_index, is the
+// trial's index and not a field of the cycle), in encoding order.
+const std::vector<RecordField<guidance::CycleRecord>>& CycleFields();
 
 // The unit of a /trials/inputs column from its name's suffix ("m", "deg",
 // "m/s", ...; "1" for multipliers and other dimensionless inputs).
@@ -50,7 +79,8 @@ struct TrialRecord {
   // The value of a double column by name, or of "margin_min" (the smallest
   // margin). ApiError for an unknown name.
   double Value(const std::string& column) const;
-  // True for the timing columns, which legitimately differ between runs.
+  // True for the timing columns of /trials and /cycles (the fields whose
+  // `timing` flag is set), which legitimately differ between runs.
   static bool IsTimingColumn(const std::string& column);
 };
 
@@ -59,72 +89,17 @@ struct TrialRecord {
 TrialRecord MakeRecord(std::int64_t trial_index, std::vector<double> inputs,
                        guidance::TrialOutcome&& outcome, bool keep_trajectory);
 
-// Binary payload of a record (see the framing above) and its inverse. Decode
-// throws std::runtime_error for a malformed payload.
+// The version of the binary payloads (records and the journal header). A
+// reader refuses a payload of another version.
+inline constexpr std::uint32_t kPayloadVersion = 3;  // 3: encoded in table order
+
+// Binary payload of a record, in the machine's native byte order, and its
+// inverse. Decode throws std::runtime_error for a malformed payload.
 std::string EncodeRecord(const TrialRecord& record);
 TrialRecord DecodeRecord(const std::string& payload);
 
-// What the journal's header records: the campaign as it was started.
-struct JournalHeader {
-  std::uint64_t seed = 0;
-  std::int64_t trials_planned = 0;
-  std::string created_utc;
-  std::string config_yaml;
-  std::string mission_yaml;
-};
-
-enum class RecordKind : std::uint32_t { kHeader = 1, kTrial = 2 };
-
-// Frames a payload as one journal record.
-std::string FrameRecord(RecordKind kind, const std::string& payload);
-std::string EncodeHeader(const JournalHeader& header);
-
-// Reads a journal sequentially. Construction reads the header (throws
-// InputError when the file is missing or its header is not intact).
-class JournalReader {
- public:
-  explicit JournalReader(const std::string& path);
-  ~JournalReader();
-  JournalReader(const JournalReader&) = delete;
-  JournalReader& operator=(const JournalReader&) = delete;
-
-  const JournalHeader& header() const { return header_; }
-  // The next whole trial record, or nothing at the end of the valid data
-  // (end of file, or a torn or corrupt record).
-  std::optional<TrialRecord> Next();
-  // Bytes of whole, valid records read so far (header included).
-  std::uint64_t valid_bytes() const { return valid_bytes_; }
-
- private:
-  bool ReadFrame(RecordKind& kind, std::string& payload);
-  std::string path_;
-  int fd_ = -1;
-  JournalHeader header_;
-  std::uint64_t valid_bytes_ = 0;
-};
-
-// Appends framed records to a journal with write(2).
-class JournalWriter {
- public:
-  // Creates (truncating) a journal holding `header`, or, with `append_at`,
-  // opens an existing one and truncates it to that many bytes (the valid
-  // length found by a JournalReader). Throws std::runtime_error on I/O errors.
-  JournalWriter(const std::string& path, const JournalHeader& header);
-  JournalWriter(const std::string& path, std::uint64_t append_at);
-  ~JournalWriter();
-  JournalWriter(const JournalWriter&) = delete;
-  JournalWriter& operator=(const JournalWriter&) = delete;
-
-  // Writes the bytes (whole framed records) before returning.
-  void Write(const std::string& bytes);
-  // fsync(2): the records written so far survive a power loss.
-  void Sync();
-  std::uint64_t size() const { return size_; }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-  std::uint64_t size_ = 0;
-};
+// A cycle as a JSON object keyed by the CycleFields() names (`fallback` is a
+// JSON boolean).
+nlohmann::json CycleJson(const guidance::CycleRecord& cycle);
 
 }  // namespace corridor::montecarlo

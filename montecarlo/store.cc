@@ -9,10 +9,13 @@
 #include <filesystem>
 #include <limits>
 #include <system_error>
+#include <type_traits>
+#include <variant>
 
 #include "core/common/error.h"
 #include "core/h5/h5.h"
 #include "corridor/version.h"
+#include "montecarlo/journal.h"
 
 namespace corridor::montecarlo {
 namespace {
@@ -45,6 +48,54 @@ class Column {
   std::optional<h5::Dataset> dataset_;
   std::vector<T> buffer_;
 };
+
+// The element type a store column holds for a field of type T.
+template <class T>
+using StoredType = std::conditional_t<std::is_same_v<T, bool>, std::uint8_t, T>;
+
+// One column per field of a record table, in a group; a row per record.
+template <class R>
+class FieldColumns {
+ public:
+  FieldColumns(h5::Location& where, const std::vector<RecordField<R>>& fields) : fields_(fields) {
+    for (const RecordField<R>& f : fields_) {
+      std::visit(
+          [&](auto member) {
+            using T = std::remove_reference_t<decltype(std::declval<R&>().*member)>;
+            columns_.emplace_back(std::in_place_type<Column<StoredType<T>>>, where, f.name,
+                                  f.units);
+          },
+          f.member);
+    }
+  }
+  void Push(const R& record) {
+    for (std::size_t i = 0; i < fields_.size(); ++i) {
+      VisitField(fields_[i], record, [&](const auto& v) {
+        using T = std::remove_cvref_t<decltype(v)>;
+        std::get<Column<StoredType<T>>>(columns_[i]).Push(static_cast<StoredType<T>>(v));
+      });
+    }
+  }
+  void Flush() {
+    for (auto& c : columns_) std::visit([](auto& column) { column.Flush(); }, c);
+  }
+
+ private:
+  const std::vector<RecordField<R>>& fields_;
+  std::vector<std::variant<Column<std::int64_t>, Column<std::int32_t>, Column<double>,
+                           Column<std::string>, Column<std::uint8_t>>>
+      columns_;
+};
+
+// Sets a field from a value read from its store column.
+template <class T, class S>
+void Assign(T& field, const S& stored) {
+  if constexpr (std::is_same_v<T, bool>) {
+    field = stored != 0;
+  } else {
+    field = stored;
+  }
+}
 
 void SyncPath(const std::string& path, bool directory) {
   const int fd = ::open(path.c_str(), (directory ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
@@ -122,13 +173,9 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
     file.SetAttribute("target_heading_deg", m.target.heading_deg);
 
     h5::Group trials = file.CreateGroup("/trials");
-    Column<std::int64_t> trial_index(trials, "trial_index", nullptr);
-    Column<std::int32_t> status(trials, "status", nullptr);
-    Column<std::string> failure_reason(trials, "failure_reason", nullptr);
+    FieldColumns<TrialRecord> fields(trials, TrialFields());
     std::vector<Column<double>> values;
     for (const DoubleColumn& c : TrialDoubleColumns()) values.emplace_back(trials, c.name, c.units);
-    Column<std::int32_t> solver_calls(trials, "solver_calls", nullptr);
-    Column<std::int32_t> solver_failures(trials, "solver_failures", nullptr);
     h5::Group inputs_group = file.CreateGroup("/trials/inputs");
     const std::vector<std::string> input_names = config.dispersions.InputNames();
     std::vector<Column<double>> inputs;
@@ -138,16 +185,8 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
     }
 
     h5::Group cycles = file.CreateGroup("/cycles");
-    Column<std::int64_t> c_trial(cycles, "trial_index", nullptr);
-    Column<std::int32_t> c_cycle(cycles, "cycle", nullptr);
-    Column<double> c_time(cycles, "time_s", "s");
-    Column<double> c_ref_s(cycles, "reference_solve_s", "s");
-    Column<double> c_trk_s(cycles, "tracking_solve_s", "s");
-    Column<std::int32_t> c_ref_it(cycles, "reference_iterations", nullptr);
-    Column<std::int32_t> c_trk_it(cycles, "tracking_iterations", nullptr);
-    Column<std::string> c_ref_st(cycles, "reference_status", nullptr);
-    Column<std::string> c_trk_st(cycles, "tracking_status", nullptr);
-    Column<std::uint8_t> c_fallback(cycles, "fallback", nullptr);
+    Column<std::int64_t> cycle_owner(cycles, "trial_index", nullptr);
+    FieldColumns<guidance::CycleRecord> cycle_fields(cycles, CycleFields());
     file.CreateGroup("/trajectories");
 
     std::int64_t expected = 0;
@@ -166,24 +205,12 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
       ++expected;
       ++stats.trials;
       if (r->status != 0) ++stats.failed;
-      trial_index.Push(r->trial_index);
-      status.Push(r->status);
-      failure_reason.Push(r->failure_reason);
+      fields.Push(*r);
       for (std::size_t i = 0; i < values.size(); ++i) values[i].Push(r->values[i]);
-      solver_calls.Push(r->solver_calls);
-      solver_failures.Push(r->solver_failures);
       for (std::size_t i = 0; i < inputs.size(); ++i) inputs[i].Push(r->inputs[i]);
       for (const guidance::CycleRecord& c : r->cycles) {
-        c_trial.Push(r->trial_index);
-        c_cycle.Push(c.cycle);
-        c_time.Push(c.time_s);
-        c_ref_s.Push(c.reference_solve_s);
-        c_trk_s.Push(c.tracking_solve_s);
-        c_ref_it.Push(c.reference_iterations);
-        c_trk_it.Push(c.tracking_iterations);
-        c_ref_st.Push(c.reference_status);
-        c_trk_st.Push(c.tracking_status);
-        c_fallback.Push(c.fallback ? std::uint8_t{1} : std::uint8_t{0});
+        cycle_owner.Push(r->trial_index);
+        cycle_fields.Push(c);
       }
       const bool keep = r->trajectory && (!worst || worst->Contains(r->trial_index));
       if (keep) {
@@ -195,23 +222,11 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
         ++stats.trajectories;
       }
     }
-    trial_index.Flush();
-    status.Flush();
-    failure_reason.Flush();
+    fields.Flush();
     for (Column<double>& c : values) c.Flush();
-    solver_calls.Flush();
-    solver_failures.Flush();
     for (Column<double>& c : inputs) c.Flush();
-    c_trial.Flush();
-    c_cycle.Flush();
-    c_time.Flush();
-    c_ref_s.Flush();
-    c_trk_s.Flush();
-    c_ref_it.Flush();
-    c_trk_it.Flush();
-    c_ref_st.Flush();
-    c_trk_st.Flush();
-    c_fallback.Flush();
+    cycle_owner.Flush();
+    cycle_fields.Flush();
     const bool all_stored = complete && stats.trials == header.trials_planned;
     file.SetAttribute("complete", static_cast<std::uint8_t>(all_stored ? 1 : 0));
     file.SetAttribute("trials_stored", stats.trials);
@@ -265,9 +280,13 @@ std::optional<TrialRecord> ReadStoredTrial(const std::string& path, std::int64_t
   }
   if (row == index.size()) return std::nullopt;
   TrialRecord r;
-  r.trial_index = trial_index;
-  r.status = file.OpenDataset("/trials/status").ReadRows<std::int32_t>(row, 1).at(0);
-  r.failure_reason = file.OpenDataset("/trials/failure_reason").ReadRows<std::string>(row, 1).at(0);
+  for (const RecordField<TrialRecord>& f : TrialFields()) {
+    const h5::Dataset d = file.OpenDataset(std::string("/trials/") + f.name);
+    VisitField(f, r, [&](auto& v) {
+      using T = std::remove_reference_t<decltype(v)>;
+      Assign(v, d.ReadRows<StoredType<T>>(row, 1).at(0));
+    });
+  }
   for (const DoubleColumn& c : TrialDoubleColumns()) {
     const std::string dataset = std::string("/trials/") + c.name;
     if (!file.IsDataset(dataset)) {
@@ -278,56 +297,37 @@ std::optional<TrialRecord> ReadStoredTrial(const std::string& path, std::int64_t
     }
     r.values.push_back(file.OpenDataset(dataset).ReadRows<double>(row, 1).at(0));
   }
-  r.solver_calls = file.OpenDataset("/trials/solver_calls").ReadRows<std::int32_t>(row, 1).at(0);
-  r.solver_failures =
-      file.OpenDataset("/trials/solver_failures").ReadRows<std::int32_t>(row, 1).at(0);
   const h5::Group inputs = file.OpenGroup("/trials/inputs");
   for (const std::string& name : inputs.DatasetNames()) {
     r.inputs.push_back(inputs.OpenDataset(name).ReadRows<double>(row, 1).at(0));
   }
   if (file.IsDataset("/cycles/trial_index")) {
     const std::vector<std::int64_t> owner = file.ReadDataset<std::int64_t>("/cycles/trial_index");
-    const auto cycle = file.ReadDataset<std::int32_t>("/cycles/cycle");
-    const auto time_s = file.ReadDataset<double>("/cycles/time_s");
-    const auto ref_s = file.ReadDataset<double>("/cycles/reference_solve_s");
-    const auto trk_s = file.ReadDataset<double>("/cycles/tracking_solve_s");
-    const auto ref_it = file.ReadDataset<std::int32_t>("/cycles/reference_iterations");
-    const auto trk_it = file.ReadDataset<std::int32_t>("/cycles/tracking_iterations");
-    const auto ref_st = file.ReadDataset<std::string>("/cycles/reference_status");
-    const auto trk_st = file.ReadDataset<std::string>("/cycles/tracking_status");
-    const auto fallback = file.ReadDataset<std::uint8_t>("/cycles/fallback");
+    std::vector<std::size_t> rows;
     for (std::size_t i = 0; i < owner.size(); ++i) {
-      if (owner[i] != trial_index) continue;
-      guidance::CycleRecord c;
-      c.cycle = cycle.at(i);
-      c.time_s = time_s.at(i);
-      c.reference_solve_s = ref_s.at(i);
-      c.tracking_solve_s = trk_s.at(i);
-      c.reference_iterations = ref_it.at(i);
-      c.tracking_iterations = trk_it.at(i);
-      c.reference_status = ref_st.at(i);
-      c.tracking_status = trk_st.at(i);
-      c.fallback = fallback.at(i) != 0;
-      r.cycles.push_back(std::move(c));
+      if (owner[i] == trial_index) rows.push_back(i);
+    }
+    r.cycles.resize(rows.size());
+    for (const RecordField<guidance::CycleRecord>& f : CycleFields()) {
+      std::visit(
+          [&](auto member) {
+            using T =
+                std::remove_reference_t<decltype(std::declval<guidance::CycleRecord&>().*member)>;
+            const auto column = file.ReadDataset<StoredType<T>>(std::string("/cycles/") + f.name);
+            for (std::size_t k = 0; k < rows.size(); ++k) {
+              Assign(r.cycles[k].*member, column.at(rows[k]));
+            }
+          },
+          f.member);
     }
   }
   const std::string group = TrajectoryGroupName(trial_index);
   if (file.IsGroup(group)) {
     plant::Trajectory t;
     const h5::Group g = file.OpenGroup(group);
-    auto read = [&g](const char* name) { return g.ReadDataset<double>(name); };
-    t.time_s = read("time_s");
-    t.altitude_m = read("altitude_m");
-    t.longitude_deg = read("longitude_deg");
-    t.latitude_deg = read("latitude_deg");
-    t.speed_m_s = read("speed_m_s");
-    t.flight_path_deg = read("flight_path_deg");
-    t.heading_deg = read("heading_deg");
-    t.bank_deg = read("bank_deg");
-    t.bank_rate_deg_s = read("bank_rate_deg_s");
-    t.heat_rate_W_m2 = read("heat_rate_W_m2");
-    t.dynamic_pressure_Pa = read("dynamic_pressure_Pa");
-    t.normal_load_g = read("normal_load_g");
+    const std::vector<plant::Trajectory::Column> names = t.Columns();
+    const auto data = t.ColumnData();
+    for (std::size_t i = 0; i < names.size(); ++i) *data[i] = g.ReadDataset<double>(names[i].name);
     r.trajectory = std::move(t);
   }
   return r;

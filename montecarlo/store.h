@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "montecarlo/campaign.h"
-#include "montecarlo/record.h"
+#include "montecarlo/journal.h"
 
 namespace corridor::montecarlo {
 

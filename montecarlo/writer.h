@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "montecarlo/campaign.h"
-#include "montecarlo/record.h"
+#include "montecarlo/journal.h"
 #include "montecarlo/runner.h"
 #include "montecarlo/store.h"
 
