@@ -14,6 +14,7 @@
 
 #include "core/common/error.h"
 #include "core/h5/h5.h"
+#include "core/io/trajectory_io.h"
 #include "corridor/version.h"
 #include "montecarlo/journal.h"
 
@@ -153,7 +154,7 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
 
   StoreWriteStats stats;
   {
-    h5::File file = h5::File::Create(temporary, h5::CreateMode::kTruncate, h5::Format::kV18);
+    h5::File file = h5::File::Create(temporary, h5::CreateMode::kTruncate);
     file.SetAttribute("corridor_version", kVersion);
     file.SetAttribute("created_utc", header.created_utc);
     file.SetAttribute("seed", static_cast<std::int64_t>(header.seed));
@@ -214,11 +215,7 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
       }
       const bool keep = r->trajectory && (!worst || worst->Contains(r->trial_index));
       if (keep) {
-        h5::Group g = file.CreateGroup(TrajectoryGroupName(r->trial_index));
-        for (const plant::Trajectory::Column& col : r->trajectory->Columns()) {
-          h5::Dataset d = g.WriteDataset<double>(col.name, *col.values);
-          d.SetUnits(col.units);
-        }
+        io::WriteTrajectory(file, TrajectoryGroupName(r->trial_index), *r->trajectory);
         ++stats.trajectories;
       }
     }
@@ -322,14 +319,7 @@ std::optional<TrialRecord> ReadStoredTrial(const std::string& path, std::int64_t
     }
   }
   const std::string group = TrajectoryGroupName(trial_index);
-  if (file.IsGroup(group)) {
-    plant::Trajectory t;
-    const h5::Group g = file.OpenGroup(group);
-    const std::vector<plant::Trajectory::Column> names = t.Columns();
-    const auto data = t.ColumnData();
-    for (std::size_t i = 0; i < names.size(); ++i) *data[i] = g.ReadDataset<double>(names[i].name);
-    r.trajectory = std::move(t);
-  }
+  if (file.IsGroup(group)) r.trajectory = io::ReadTrajectory(file, group);
   return r;
 }
 

@@ -88,14 +88,13 @@ template <Element T>
 Dataset Location::WriteDataset(const std::string& path, std::span<const T> values,
                                const WriteOptions& options) {
   const std::string full = Join(path);
-  RequireNotSwmrWrite("creating a dataset");
   RequireDeflateLevel(options.deflate_level, file_name(), full);
   RequireNoNuls(values, file_name(), full);
   constexpr ElementType type = ElementTypeOf<T>();
   const std::uint64_t n = values.size();
   const Dataspace space = Dataspace::Simple(std::span<const std::uint64_t>(&n, 1));
   const Datatype stored = Datatype::Stored(type);
-  const PropertyList dcpl = PropertyList::Create(PropertyList::Class::kDatasetCreate);
+  const PropertyList dcpl = PropertyList::Create(H5P_DATASET_CREATE);
   const bool chunked =
       options.deflate_level > 0 && n > 0 && values.size() >= options.compress_min_elements;
   if (chunked) {
@@ -117,7 +116,6 @@ Dataset Location::WriteDataset(const std::string& path, std::span<const T> value
 template <Element T>
 Dataset Location::CreateExtendible(const std::string& path, const ExtendibleOptions& options) {
   const std::string full = Join(path);
-  RequireNotSwmrWrite("creating a dataset");
   RequireDeflateLevel(options.deflate_level, file_name(), full);
   if (options.chunk_rows == 0) {
     throw ApiError("h5: CreateExtendible('" + full + "') needs chunk_rows > 0");
@@ -134,7 +132,7 @@ Dataset Location::CreateExtendible(const std::string& path, const ExtendibleOpti
             : std::vector<std::uint64_t>{kUnlimited};
   const Dataspace space = Dataspace::Simple(dims, max_dims);
   const Datatype stored = Datatype::Stored(type);
-  const PropertyList dcpl = PropertyList::Create(PropertyList::Class::kDatasetCreate);
+  const PropertyList dcpl = PropertyList::Create(H5P_DATASET_CREATE);
   const std::vector<hsize_t> chunk = two_d
                                          ? std::vector<hsize_t>{options.chunk_rows, options.columns}
                                          : std::vector<hsize_t>{options.chunk_rows};
@@ -316,11 +314,7 @@ void Dataset::Flush() {
   template std::vector<T> Dataset::Read<T>() const;                                             \
   template std::vector<T> Dataset::ReadRows<T>(std::size_t, std::size_t) const;                 \
   template void Dataset::Append<T>(std::span<const T>);
-CORRIDOR_H5_INSTANTIATE(double)
-CORRIDOR_H5_INSTANTIATE(std::int64_t)
-CORRIDOR_H5_INSTANTIATE(std::int32_t)
-CORRIDOR_H5_INSTANTIATE(std::uint8_t)
-CORRIDOR_H5_INSTANTIATE(std::string)
+CORRIDOR_H5_FOR_EACH_ELEMENT(CORRIDOR_H5_INSTANTIATE)
 #undef CORRIDOR_H5_INSTANTIATE
 
 }  // namespace corridor::h5

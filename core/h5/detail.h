@@ -13,6 +13,18 @@
 
 #include "core/h5/h5.h"
 
+namespace corridor::h5 {
+
+// An owned property list. Private to core/h5: no caller outside needs one.
+class PropertyList : public Handle {
+ public:
+  explicit PropertyList(Hid owned) : Handle(owned, Kind::kPropertyList) {}
+  // A new list of the HDF5 class `class_id` (H5P_FILE_ACCESS, ...).
+  static PropertyList Create(hid_t class_id);
+};
+
+}  // namespace corridor::h5
+
 namespace corridor::h5::detail {
 
 static_assert(std::is_same_v<hid_t, Hid>, "core/h5 assumes hid_t is int64_t (HDF5 >= 1.10)");
@@ -23,6 +35,14 @@ inline hid_t DefaultPlist() { return H5P_DEFAULT; }
 inline hid_t AllSelection() { return H5S_ALL; }
 inline hsize_t UnlimitedDim() { return H5S_UNLIMITED; }
 #pragma GCC diagnostic pop
+
+// Calls M(T) for each C++ type T of ElementType, for explicit instantiations.
+#define CORRIDOR_H5_FOR_EACH_ELEMENT(M) \
+  M(double)                             \
+  M(std::int64_t)                       \
+  M(std::int32_t)                       \
+  M(std::uint8_t)                       \
+  M(std::string)
 
 // Initialises the library and switches off HDF5's automatic printing of the
 // error stack, once per process. Every static factory calls it first.

@@ -13,7 +13,7 @@
 //    already exists (the command line maps InputError to exit code 2);
 //  - corridor::ApiError when a caller breaks a documented precondition (for
 //    example a handle that was closed or moved from, an Append whose length is
-//    not a whole number of rows, or creating objects in SWMR write mode).
+//    not a whole number of rows).
 
 #include <stdexcept>
 #include <string>

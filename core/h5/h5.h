@@ -3,7 +3,7 @@
 //
 // What it offers:
 //  - move-only handle classes (File, Group, Dataset, Attribute, Dataspace,
-//    Datatype, PropertyList) that close their HDF5 identifier when destroyed;
+//    Datatype) that close their HDF5 identifier when destroyed;
 //  - 1-D datasets of double, int64, int32, uint8 and variable-length UTF-8
 //    strings, written and read whole, with a `units` attribute helper;
 //  - extendible chunked datasets (1-D, or 2-D with a fixed number of columns)
@@ -30,44 +30,17 @@
 // destructors never throw and ignore close failures, so call Close() on a File
 // whose contents matter.
 //
-// File formats (chosen at creation, see Format):
-//  - Format::kV18 (the default): library version bounds earliest = latest =
-//    1.8. Files are readable by HDF5 1.8 and later (MATLAB's h5read, h5py,
-//    pandas). The superblock carries no "open for writing" flag, so a file
-//    whose writer died can be opened normally afterwards.
-//  - Format::kV110: bounds earliest = latest = 1.10. Needed for SWMR writing
-//    (File::StartSwmrWrite) and gives the 1.10 chunk indexes. Readable only by
-//    HDF5 >= 1.10 (MATLAB releases and h5py builds linked against 1.10 or
-//    later). A writer that dies leaves the file flagged as open for writing:
-//    normal opens then fail, with a message that mentions h5clear, until
-//    File::ClearStatusFlags is run, while OpenMode::kSwmrRead can read it as
-//    it is.
+// File format: files are created with library version bounds earliest =
+// latest = 1.8, so HDF5 1.8 and later read them (MATLAB's h5read, h5py,
+// pandas), and the superblock carries no "open for writing" flag: a file
+// whose writer died can be opened normally afterwards.
 //
-// Crash behaviour (measured on HDF5 1.10.8 by killing, with SIGKILL, a child
-// that appends row batches to extendible columns and flushes after each;
-// tests/core/h5/crash_test.cc):
-//  - A writer killed after File::Flush() returned, while it holds further
-//    unflushed appends in HDF5's caches, leaves a file holding every flushed
-//    row, in both formats. Rows appended after the last flush may be partly
-//    present: columns can differ in length and such rows can hold the fill
-//    value, so a reader must trust only rows it knows were flushed.
-//  - A writer killed while H5Fflush is running can damage the file, also
-//    rows flushed long before: we saw chunk indexes that could no longer be
-//    read, object headers with a bad checksum, and flushed rows reading back
-//    as the fill value. With a kV18 file, 24 of 100 kills that landed inside a
-//    flush damaged a 40-column store (3 of 140 for a 30-column one); in SWMR
-//    write mode, 0 of 108 and 2 of 194. Kills between flushes damaged nothing
-//    (0 of about 1800). HDF5 1.10 updates metadata in place without a
-//    journal; SWMR orders the writes for live readers, which makes damage
-//    rarer, but a flush is still not atomic.
-//  - Compressed (deflate) extendible datasets are much worse: 48 of 60 kills
-//    of a kV18 writer and 13 of 60 of a SWMR writer left chunks that fail
-//    with "inflate() failed", presumably because a compressed chunk that
-//    grows is moved in the file. Extendible datasets are therefore
-//    uncompressed by default.
-// So Flush() bounds what a crash can lose only when the crash does not hit
-// the flush itself; a store that must survive any kill needs its own
-// protection (write complete files and rename them into place).
+// Crash contract: File::Flush() writes everything to the operating system,
+// but a writer killed during a flush can damage the file, rows flushed long
+// before included, and compressed extendible datasets fare worse. So a file
+// that must survive any kill needs its own protection (the campaign store
+// writes complete files and renames them into place). The measurements behind
+// this are in docs/h5-crash-notes.md.
 
 #include <cstddef>
 #include <cstdint>
@@ -112,11 +85,10 @@ constexpr ElementType ElementTypeOf() {
 // "double", "int64", "int32", "uint8" or "string".
 const char* ElementTypeName(ElementType type);
 
-enum class Format { kV18, kV110 };
 enum class CreateMode { kTruncate, kFailIfExists };
 // kSwmrRead opens read-only with HDF5's single-writer/multiple-reader read
-// flag: it reads a kV110 file that a SWMR writer has open (or left behind when
-// it died) and also plain files of either format.
+// flag; core/h5 never writes in that mode, so for its own files it reads like
+// kReadOnly.
 enum class OpenMode { kReadOnly, kReadWrite, kSwmrRead };
 
 // Owns one HDF5 identifier. Move-only: moving transfers ownership and leaves
@@ -202,23 +174,6 @@ class Datatype : public Handle {
   std::string Describe() const;
 };
 
-// A property list.
-class PropertyList : public Handle {
- public:
-  enum class Class {
-    kFileCreate,
-    kFileAccess,
-    kDatasetCreate,
-    kDatasetAccess,
-    kDatasetTransfer,
-    kLinkCreate,
-    kAttributeCreate
-  };
-  // Takes ownership of a property list identifier obtained from the C API.
-  explicit PropertyList(Hid owned) : Handle(owned, Kind::kPropertyList) {}
-  static PropertyList Create(Class cls);
-};
-
 // One attribute of a file, group or dataset.
 class Attribute : public Handle {
  public:
@@ -256,8 +211,7 @@ class Object : public Handle {
   Attribute OpenAttribute(const std::string& name) const;
   // Writes a scalar attribute, replacing any attribute of that name (whatever
   // its type). Strings are stored as variable-length UTF-8 and must not
-  // contain NUL characters (ApiError). Not allowed in SWMR write mode
-  // (ApiError).
+  // contain NUL characters (ApiError).
   void SetAttribute(const std::string& name, double value);
   void SetAttribute(const std::string& name, std::int64_t value);
   void SetAttribute(const std::string& name, std::int32_t value);
@@ -277,9 +231,6 @@ class Object : public Handle {
  protected:
   Object() = default;
   Object(Hid owned, Kind kind, std::string file, std::string path);
-  // Throws ApiError when the file is in SWMR write mode, where HDF5 forbids
-  // creating or deleting objects and attributes.
-  void RequireNotSwmrWrite(const char* operation) const;
   // Throws the h5::Error of a failed HDF5 call made on this object.
   [[noreturn]] void Fail(const std::string& operation, const std::string& path) const;
   // `relative` joined to this object's path, for messages.
@@ -311,7 +262,7 @@ struct ExtendibleOptions {
   // rewrites; 1024 rows of a double column is 8 KiB.
   std::size_t chunk_rows = 1024;
   // Deflate level 0..9. The default 0 keeps the dataset uncompressed, which
-  // is what survives a killed writer (see the crash notes at the top).
+  // is what survives a killed writer best (see the crash contract at the top).
   int deflate_level = 0;
   // Value of rows that were allocated but never written (numeric types only;
   // converted to the element type). Useful to recognise rows lost in a crash,
@@ -328,7 +279,7 @@ class Group;
 class Location : public Object {
  public:
   // Creates a group, creating missing intermediate groups. Throws h5::Error
-  // when something already exists at `path`. Not allowed in SWMR write mode.
+  // when something already exists at `path`.
   Group CreateGroup(const std::string& path);
   Group OpenGroup(const std::string& path) const;
   // Opens the group at `path`, creating it (and intermediate groups) when it
@@ -346,7 +297,7 @@ class Location : public Object {
   std::vector<std::string> DatasetNames() const;
   std::vector<std::string> GroupNames() const;
   // Removes the link at `path` (the object goes when its last link does; HDF5
-  // does not shrink the file). Not allowed in SWMR write mode.
+  // does not shrink the file).
   void DeleteLink(const std::string& path);
 
   // Creates a 1-D dataset holding `values` and writes them, creating
@@ -382,24 +333,12 @@ class File : public Location {
   // Creates a file. kTruncate replaces an existing file; kFailIfExists throws
   // corridor::InputError when `path` exists. HDF5 failures (a directory that
   // does not exist, no permission) throw h5::Error.
-  static File Create(const std::string& path, CreateMode mode = CreateMode::kTruncate,
-                     Format format = Format::kV18);
+  static File Create(const std::string& path, CreateMode mode = CreateMode::kTruncate);
   // Opens an existing file. Throws corridor::InputError("not an HDF5 file
   // ...") when `path` does not exist, is not a regular file or does not carry
-  // the HDF5 signature; h5::Error for other failures, including a kV110 file
-  // left flagged by a writer that died (see ClearStatusFlags). New objects
-  // created in a file opened for writing use the format the file was made
-  // with.
+  // the HDF5 signature; h5::Error for other failures. Objects created in a
+  // 1.8-format file opened for writing keep that format.
   static File Open(const std::string& path, OpenMode mode = OpenMode::kReadOnly);
-  // Makes a kV110 file whose writer died openable again, like
-  // `h5clear -s --increment=0`: clears the "open for writing" flags the writer left in
-  // the superblock, and moves the end-of-allocation address recorded there to
-  // the true end of the file, because a SWMR writer does not keep it current
-  // and closing would otherwise truncate flushed data away. It repairs
-  // nothing else. Harmless for a file that is not flagged. The file must not
-  // be open anywhere. Throws like Open.
-  static void ClearStatusFlags(const std::string& path);
-
   // Flushes, then closes this handle; throws h5::Error when either fails.
   // Objects of the file that are still open keep it open until they close.
   void Close();
@@ -411,25 +350,15 @@ class File : public Location {
   // the process, not a power loss (use Sync). Appends after the flush usually
   // stay in HDF5's caches until the next flush, but HDF5 may write evicted
   // metadata at any time, and a death during such a write or during a flush
-  // can damage the file (see the crash notes at the top of this header).
+  // can damage the file (see the crash contract at the top of this header).
   void Flush();
   // Flush() and then fsync(2) of the file descriptor, so the flushed state
   // also survives a power loss.
   void Sync();
-  // Switches a kV110 file opened for writing into SWMR write mode: from now on
-  // HDF5 orders its metadata writes so that readers (OpenMode::kSwmrRead) see
-  // a consistent file at every moment. Datasets may only be appended to and
-  // written; every group, dataset and attribute must exist before this call
-  // (ApiError afterwards). Throws ApiError for a kV18 file or one opened
-  // read-only. SWMR mode lasts until the file is closed.
-  void StartSwmrWrite();
-  bool IsSwmrWrite() const;
-  Format format() const { return format_; }
   bool writable() const { return writable_; }
 
  private:
-  File(Hid owned, std::string path, Format format, bool writable);
-  Format format_ = Format::kV18;
+  File(Hid owned, std::string path, bool writable);
   bool writable_ = false;
 };
 
@@ -475,7 +404,7 @@ class Dataset : public Object {
   // Appends rows to an extendible dataset: values.size() must be a multiple
   // of Columns() (ApiError otherwise), and T must be exactly the stored type
   // (h5::Error otherwise). The new rows are written before the call returns;
-  // they are on disk once the file is flushed. Allowed in SWMR write mode.
+  // they are on disk once the file is flushed.
   template <Element T>
   void Append(std::span<const T> values);
   template <Element T>

@@ -107,7 +107,7 @@ void Fail(const std::string& operation, const std::string& file, const std::stri
 }
 
 PropertyList IntermediateGroupsLcpl() {
-  PropertyList lcpl = PropertyList::Create(PropertyList::Class::kLinkCreate);
+  PropertyList lcpl = PropertyList::Create(H5P_LINK_CREATE);
   CheckStatus(H5Pset_create_intermediate_group(lcpl.id(), 1), "H5Pset_create_intermediate_group",
               "", "");
   return lcpl;
@@ -262,11 +262,7 @@ std::vector<T> ReadValues(hid_t object, bool dataset, const Datatype& stored, hi
 #define CORRIDOR_H5_INSTANTIATE(T)                                                               \
   template std::vector<T> ReadValues<T>(hid_t, bool, const Datatype&, hid_t, hid_t, std::size_t, \
                                         const std::string&, const std::string&);
-CORRIDOR_H5_INSTANTIATE(double)
-CORRIDOR_H5_INSTANTIATE(std::int64_t)
-CORRIDOR_H5_INSTANTIATE(std::int32_t)
-CORRIDOR_H5_INSTANTIATE(std::uint8_t)
-CORRIDOR_H5_INSTANTIATE(std::string)
+CORRIDOR_H5_FOR_EACH_ELEMENT(CORRIDOR_H5_INSTANTIATE)
 #undef CORRIDOR_H5_INSTANTIATE
 
 }  // namespace detail
@@ -507,32 +503,8 @@ std::string Datatype::Describe() const {
 // PropertyList
 // ---------------------------------------------------------------------------
 
-PropertyList PropertyList::Create(Class cls) {
+PropertyList PropertyList::Create(hid_t class_id) {
   detail::EnsureLibrary();
-  hid_t class_id = -1;
-  switch (cls) {
-    case Class::kFileCreate:
-      class_id = H5P_FILE_CREATE;
-      break;
-    case Class::kFileAccess:
-      class_id = H5P_FILE_ACCESS;
-      break;
-    case Class::kDatasetCreate:
-      class_id = H5P_DATASET_CREATE;
-      break;
-    case Class::kDatasetAccess:
-      class_id = H5P_DATASET_ACCESS;
-      break;
-    case Class::kDatasetTransfer:
-      class_id = H5P_DATASET_XFER;
-      break;
-    case Class::kLinkCreate:
-      class_id = H5P_LINK_CREATE;
-      break;
-    case Class::kAttributeCreate:
-      class_id = H5P_ATTRIBUTE_CREATE;
-      break;
-  }
   return PropertyList(detail::CheckId(H5Pcreate(class_id), "H5Pcreate", "", ""));
 }
 

@@ -53,11 +53,9 @@ T Attribute::Read() const {
       .front();
 }
 
-template double Attribute::Read<double>() const;
-template std::int64_t Attribute::Read<std::int64_t>() const;
-template std::int32_t Attribute::Read<std::int32_t>() const;
-template std::uint8_t Attribute::Read<std::uint8_t>() const;
-template std::string Attribute::Read<std::string>() const;
+#define CORRIDOR_H5_INSTANTIATE(T) template T Attribute::Read<T>() const;
+CORRIDOR_H5_FOR_EACH_ELEMENT(CORRIDOR_H5_INSTANTIATE)
+#undef CORRIDOR_H5_INSTANTIATE
 
 // ---------------------------------------------------------------------------
 // Object
@@ -74,21 +72,6 @@ std::string Object::Join(const std::string& relative) const {
   if (!relative.empty() && relative.front() == '/') return relative;
   if (path_.empty() || path_ == "/") return "/" + relative;
   return path_ + "/" + relative;
-}
-
-void Object::RequireNotSwmrWrite(const char* operation) const {
-  const hid_t file = H5Iget_file_id(checked_id(operation));
-  if (file < 0) Fail("H5Iget_file_id", path_);
-  unsigned intent = 0;
-  const herr_t status = H5Fget_intent(file, &intent);
-  const herr_t closed = H5Fclose(file);
-  if (status < 0) Fail("H5Fget_intent", path_);
-  if (closed < 0) Fail("H5Fclose", path_);
-  if ((intent & H5F_ACC_SWMR_WRITE) != 0) {
-    throw ApiError(std::string("h5: ") + operation + " at '" + path_ + "' in '" + file_ +
-                   "' is not allowed in SWMR write mode (create every object before "
-                   "StartSwmrWrite)");
-  }
 }
 
 bool Object::HasAttribute(const std::string& name) const {
@@ -128,7 +111,6 @@ Attribute Object::OpenAttribute(const std::string& name) const {
 }
 
 void Object::DeleteAttribute(const std::string& name) {
-  RequireNotSwmrWrite("deleting an attribute");
   if (H5Adelete(id(), name.c_str()) < 0) {
     detail::Fail("deleting attribute '" + name + "'", file_, path_);
   }
@@ -157,27 +139,22 @@ void WriteScalarAttribute(hid_t object, const std::string& name, ElementType typ
 }  // namespace
 
 void Object::SetAttribute(const std::string& name, double value) {
-  RequireNotSwmrWrite("writing an attribute");
   WriteScalarAttribute(id(), name, ElementType::kDouble, &value, file_, path_);
 }
 
 void Object::SetAttribute(const std::string& name, std::int64_t value) {
-  RequireNotSwmrWrite("writing an attribute");
   WriteScalarAttribute(id(), name, ElementType::kInt64, &value, file_, path_);
 }
 
 void Object::SetAttribute(const std::string& name, std::int32_t value) {
-  RequireNotSwmrWrite("writing an attribute");
   WriteScalarAttribute(id(), name, ElementType::kInt32, &value, file_, path_);
 }
 
 void Object::SetAttribute(const std::string& name, std::uint8_t value) {
-  RequireNotSwmrWrite("writing an attribute");
   WriteScalarAttribute(id(), name, ElementType::kUInt8, &value, file_, path_);
 }
 
 void Object::SetAttribute(const std::string& name, std::string_view value) {
-  RequireNotSwmrWrite("writing an attribute");
   const std::string text(value);
   detail::RequireNoNul(text, file_, path_ + " (attribute " + name + ")");
   const char* pointer = text.c_str();
@@ -192,7 +169,6 @@ Group::Group(Hid owned, std::string file, std::string path)
     : Location(owned, Kind::kGroup, std::move(file), std::move(path)) {}
 
 Group Location::CreateGroup(const std::string& path) {
-  RequireNotSwmrWrite("creating a group");
   const PropertyList lcpl = detail::IntermediateGroupsLcpl();
   const hid_t group = H5Gcreate2(id(), path.c_str(), lcpl.id(), DefaultPlist(), DefaultPlist());
   if (group < 0) Fail("creating group", Join(path));
@@ -290,7 +266,6 @@ std::vector<std::string> Location::GroupNames() const {
 }
 
 void Location::DeleteLink(const std::string& path) {
-  RequireNotSwmrWrite("deleting a link");
   if (H5Ldelete(id(), path.c_str(), DefaultPlist()) < 0) Fail("deleting link", Join(path));
 }
 
@@ -305,21 +280,16 @@ std::vector<T> Location::ReadDataset(const std::string& path) const {
   return OpenDataset(path).Read<T>();
 }
 
-template std::vector<double> Location::ReadDataset<double>(const std::string&) const;
-template std::vector<std::int64_t> Location::ReadDataset<std::int64_t>(const std::string&) const;
-template std::vector<std::int32_t> Location::ReadDataset<std::int32_t>(const std::string&) const;
-template std::vector<std::uint8_t> Location::ReadDataset<std::uint8_t>(const std::string&) const;
-template std::vector<std::string> Location::ReadDataset<std::string>(const std::string&) const;
+#define CORRIDOR_H5_INSTANTIATE(T) \
+  template std::vector<T> Location::ReadDataset<T>(const std::string&) const;
+CORRIDOR_H5_FOR_EACH_ELEMENT(CORRIDOR_H5_INSTANTIATE)
+#undef CORRIDOR_H5_INSTANTIATE
 
 // ---------------------------------------------------------------------------
 // File
 // ---------------------------------------------------------------------------
 
 namespace {
-
-H5F_libver_t Bound(Format format) {
-  return format == Format::kV110 ? H5F_LIBVER_V110 : H5F_LIBVER_V18;
-}
 
 // Throws InputError unless `path` is an existing regular file with the HDF5
 // signature.
@@ -342,27 +312,27 @@ void RequireHdf5File(const std::string& path) {
 
 }  // namespace
 
-File::File(Hid owned, std::string path, Format format, bool writable)
-    : Location(owned, Kind::kFile, std::move(path), "/"), format_(format), writable_(writable) {}
+File::File(Hid owned, std::string path, bool writable)
+    : Location(owned, Kind::kFile, std::move(path), "/"), writable_(writable) {}
 
-File File::Create(const std::string& path, CreateMode mode, Format format) {
+File File::Create(const std::string& path, CreateMode mode) {
   detail::EnsureLibrary();
   if (mode == CreateMode::kFailIfExists && std::filesystem::exists(path)) {
     throw InputError(path, 0, "", "the file already exists and will not be overwritten");
   }
-  const PropertyList fapl = PropertyList::Create(PropertyList::Class::kFileAccess);
-  CheckStatus(H5Pset_libver_bounds(fapl.id(), Bound(format), Bound(format)), "H5Pset_libver_bounds",
-              path, "");
+  const PropertyList fapl = PropertyList::Create(H5P_FILE_ACCESS);
+  CheckStatus(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_V18),
+              "H5Pset_libver_bounds", path, "");
   const unsigned flags = mode == CreateMode::kTruncate ? H5F_ACC_TRUNC : H5F_ACC_EXCL;
   const hid_t file = H5Fcreate(path.c_str(), flags, DefaultPlist(), fapl.id());
   if (file < 0) detail::Fail("creating file", path, "");
-  return File(file, path, format, true);
+  return File(file, path, true);
 }
 
 File File::Open(const std::string& path, OpenMode mode) {
   detail::EnsureLibrary();
   RequireHdf5File(path);
-  const PropertyList fapl = PropertyList::Create(PropertyList::Class::kFileAccess);
+  const PropertyList fapl = PropertyList::Create(H5P_FILE_ACCESS);
   unsigned flags = H5F_ACC_RDONLY;
   if (mode == OpenMode::kReadWrite) flags = H5F_ACC_RDWR;
   if (mode == OpenMode::kSwmrRead) {
@@ -375,35 +345,17 @@ File File::Open(const std::string& path, OpenMode mode) {
   }
   const hid_t file = H5Fopen(path.c_str(), flags, fapl.id());
   if (file < 0) detail::Fail("opening file", path, "");
-  File result(file, path, Format::kV18, mode == OpenMode::kReadWrite);
-  H5F_info2_t info{};
-  CheckStatus(H5Fget_info2(file, &info), "H5Fget_info2", path, "");
-  result.format_ = info.super.version >= 3 ? Format::kV110 : Format::kV18;
+  File result(file, path, mode == OpenMode::kReadWrite);
   if (mode == OpenMode::kReadWrite) {
-    CheckStatus(H5Fset_libver_bounds(file, Bound(result.format_), Bound(result.format_)),
-                "H5Fset_libver_bounds", path, "");
+    // Objects created from now on stay readable by HDF5 1.8, as at creation.
+    H5F_info2_t info{};
+    CheckStatus(H5Fget_info2(file, &info), "H5Fget_info2", path, "");
+    if (info.super.version < 3) {
+      CheckStatus(H5Fset_libver_bounds(file, H5F_LIBVER_V18, H5F_LIBVER_V18),
+                  "H5Fset_libver_bounds", path, "");
+    }
   }
   return result;
-}
-
-void File::ClearStatusFlags(const std::string& path) {
-  detail::EnsureLibrary();
-  RequireHdf5File(path);
-  const PropertyList fapl = PropertyList::Create(PropertyList::Class::kFileAccess);
-  // "clear_status_flags" is the file-access property that HDF5's h5clear
-  // tool sets; it is registered for every file-access list in HDF5 1.10.
-  hbool_t clear = 1;
-  CheckStatus(H5Pset(fapl.id(), "clear_status_flags", &clear), "H5Pset(clear_status_flags)", path,
-              "");
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.id());
-  if (file < 0) detail::Fail("opening file to clear its status flags", path, "");
-  File handle(file, path, Format::kV110, true);
-  // A SWMR writer does not keep the end-of-allocation address in the
-  // superblock current, and closing would truncate the file there, cutting
-  // off flushed data. Moving it to the true end of file first keeps every
-  // byte (as `h5clear --increment=0` does).
-  CheckStatus(H5Fincrement_filesize(file, 0), "H5Fincrement_filesize", path, "");
-  handle.Close();
 }
 
 void File::Close() {
@@ -429,22 +381,6 @@ void File::Sync() {
   if (::fsync(*static_cast<int*>(handle)) != 0) {
     throw Error("fsync", file_name(), "", "fsync(2) failed", "");
   }
-}
-
-void File::StartSwmrWrite() {
-  const hid_t file = checked_id("File::StartSwmrWrite");
-  if (format_ != Format::kV110 || !writable_) {
-    throw ApiError("h5: StartSwmrWrite on '" + file_name() +
-                   "' needs a Format::kV110 file created or opened for writing");
-  }
-  CheckStatus(H5Fstart_swmr_write(file), "H5Fstart_swmr_write", file_name(), "");
-}
-
-bool File::IsSwmrWrite() const {
-  unsigned intent = 0;
-  CheckStatus(H5Fget_intent(checked_id("File::IsSwmrWrite"), &intent), "H5Fget_intent", file_name(),
-              "");
-  return (intent & H5F_ACC_SWMR_WRITE) != 0;
 }
 
 }  // namespace corridor::h5

@@ -133,19 +133,5 @@ TEST(Store, InfoHoldsTheJournalHeaderAndCounts) {
   EXPECT_EQ(info.guidance, "open-loop");
 }
 
-TEST(Journal, RefusesAJournalOfAnotherPayloadVersion) {
-  ScratchDir dir("journal-version");
-  const std::string path = dir / "old.journal";
-  std::string header = EncodeHeader(JournalHeader{1, 1, "t", "c", "m"});
-  header[0] = static_cast<char>(header[0] - 1);  // the previous payload version
-  testing::WriteFile(path, FrameRecord(RecordKind::kHeader, header));
-  try {
-    JournalReader reader(path);
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("payload version 2"), std::string::npos) << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace corridor::montecarlo

@@ -10,7 +10,8 @@
 // child at random moments, including in the middle of H5Fflush, and prints how
 // often the file came back intact. Run it by hand with
 //   test_core_h5 --gtest_also_run_disabled_tests --gtest_filter='*KillAtRandom*'
-// (CORRIDOR_H5_KILL_TRIALS sets the number of kills per format, default 100).
+// (CORRIDOR_H5_KILL_TRIALS sets the number of kills, default 100). Results
+// of earlier runs are in docs/h5-crash-notes.md.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -48,8 +49,8 @@ std::string ExtraName(int k) { return "trials/extra_" + std::to_string(k); }
 // Creates the columns the child appends to: a trial index (fill -1), a double
 // column, a string column, a 2-D per-cycle table and `extra` more double
 // columns (a real /trials group has about forty).
-void CreateStore(const std::string& path, Format format, int extra) {
-  File file = File::Create(path, CreateMode::kTruncate, format);
+void CreateStore(const std::string& path, int extra) {
+  File file = File::Create(path, CreateMode::kTruncate);
   ExtendibleOptions index;
   index.chunk_rows = 64;
   index.fill_value = -1.0;
@@ -109,11 +110,10 @@ void AppendBatch(Columns& columns, std::int64_t first) {
 // Child side of the protocol. After each flushed batch it reports the number
 // of flushed rows on `report_fd`, appends one unflushed batch, and waits for
 // a byte on `go_fd`. Never returns.
-[[noreturn]] void RunWriter(const std::string& path, bool swmr, int report_fd, int go_fd) {
+[[noreturn]] void RunWriter(const std::string& path, int report_fd, int go_fd) {
   try {
     File file = File::Open(path, OpenMode::kReadWrite);
     Columns columns(file);
-    if (swmr) file.StartSwmrWrite();
     std::int64_t rows = 0;
     for (;;) {
       AppendBatch(columns, rows);
@@ -163,7 +163,7 @@ void ExpectFlushedRows(const File& file, std::int64_t flushed) {
 
 // Runs the writer in a child, lets it flush `rounds` batches and kills it
 // with SIGKILL while it waits. Returns the rows known to be flushed.
-std::int64_t RunAndKill(const std::string& path, bool swmr, int rounds) {
+std::int64_t RunAndKill(const std::string& path, int rounds) {
   int report[2];
   int go[2];
   if (::pipe(report) != 0 || ::pipe(go) != 0) {
@@ -178,7 +178,7 @@ std::int64_t RunAndKill(const std::string& path, bool swmr, int rounds) {
   if (child == 0) {
     ::close(report[0]);
     ::close(go[1]);
-    RunWriter(path, swmr, report[1], go[0]);
+    RunWriter(path, report[1], go[0]);
   }
   ::close(report[1]);
   ::close(go[0]);
@@ -205,14 +205,14 @@ std::int64_t RunAndKill(const std::string& path, bool swmr, int rounds) {
   return flushed;
 }
 
-TEST(H5Crash, KilledAfterFlushV18KeepsEveryFlushedRow) {
+TEST(H5Crash, KilledAfterFlushKeepsEveryFlushedRow) {
   TempDir dir;
   const std::string path = dir.File("store_v18.h5");
   std::mt19937 random(18);
   for (int attempt = 0; attempt < 3; ++attempt) {
-    CreateStore(path, Format::kV18, 8);
+    CreateStore(path, 8);
     const int rounds = std::uniform_int_distribution<int>(1, 40)(random);
-    const std::int64_t flushed = RunAndKill(path, false, rounds);
+    const std::int64_t flushed = RunAndKill(path, rounds);
     ASSERT_EQ(flushed, rounds * 2 * kBatch - kBatch);
     // A 1.8-format file opens normally after its writer was killed.
     File file = File::Open(path);
@@ -229,48 +229,12 @@ TEST(H5Crash, KilledAfterFlushV18KeepsEveryFlushedRow) {
   }
 }
 
-TEST(H5Crash, KilledAfterFlushSwmrKeepsEveryFlushedRow) {
-  TempDir dir;
-  const std::string path = dir.File("store_swmr.h5");
-  std::mt19937 random(110);
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    CreateStore(path, Format::kV110, 8);
-    const int rounds = std::uniform_int_distribution<int>(1, 40)(random);
-    const std::int64_t flushed = RunAndKill(path, true, rounds);
-    ASSERT_EQ(flushed, rounds * 2 * kBatch - kBatch);
-    // The dead writer left the "open for SWMR writing" flags set: a normal
-    // open fails and says how to recover...
-    try {
-      File::Open(path);
-      ADD_FAILURE() << "a file left by a killed SWMR writer opened normally";
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("h5clear"), std::string::npos) << e.what();
-    }
-    // ...a SWMR reader reads it as it is...
-    {
-      const File reader = File::Open(path, OpenMode::kSwmrRead);
-      ExpectFlushedRows(reader, flushed);
-    }
-    // ...and after clearing the flags every reader, and a resuming writer, can.
-    File::ClearStatusFlags(path);
-    {
-      const File reader = File::Open(path);
-      ExpectFlushedRows(reader, flushed);
-    }
-    File resumed = File::Open(path, OpenMode::kReadWrite);
-    resumed.StartSwmrWrite();
-    resumed.OpenDataset("trials/miss_distance_m").Append(std::vector<double>{0.0});
-    resumed.Close();
-    EXPECT_NO_THROW(File::Open(path).Close());
-  }
-}
-
 TEST(H5Crash, H5pyReadsFlushedRowsOfAKilledWriter) {
   if (!testing::HaveH5py()) GTEST_SKIP() << "/usr/bin/python3 with h5py is not available";
   TempDir dir;
   const std::string path = dir.File("store_h5py.h5");
-  CreateStore(path, Format::kV18, 0);
-  const std::int64_t flushed = RunAndKill(path, false, 9);
+  CreateStore(path, 0);
+  const std::int64_t flushed = RunAndKill(path, 9);
   ASSERT_EQ(flushed, 9 * 2 * kBatch - kBatch);
   const std::string script = R"PY(
 import sys, h5py
@@ -294,9 +258,8 @@ print('h5py read', flushed, 'flushed rows')
 enum class Outcome { kIntact, kDamaged };
 
 // Reads every column completely and compares the first `flushed` rows.
-Outcome Inspect(const std::string& path, bool swmr, std::int64_t flushed) {
+Outcome Inspect(const std::string& path, std::int64_t flushed) {
   try {
-    if (swmr) File::ClearStatusFlags(path);
     const File file = File::Open(path);
     const auto index = file.ReadDataset<std::int64_t>("trials/trial_index");
     const auto miss = file.ReadDataset<double>("trials/miss_distance_m");
@@ -343,11 +306,11 @@ TEST(H5Crash, DISABLED_KillAtRandomMoments) {
       ::mmap(nullptr, 4096, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0));
   ASSERT_NE(shared, MAP_FAILED);
   std::mt19937 random(2026);
-  for (const bool swmr : {false, true}) {
+  {
     int intact[2] = {0, 0};
     int damaged[2] = {0, 0};
     for (int trial = 0; trial < trials; ++trial) {
-      CreateStore(path, swmr ? Format::kV110 : Format::kV18, 36);
+      CreateStore(path, 36);
       shared[0] = 0;
       shared[1] = 0;
       const pid_t child = ::fork();
@@ -356,7 +319,6 @@ TEST(H5Crash, DISABLED_KillAtRandomMoments) {
         try {
           File file = File::Open(path, OpenMode::kReadWrite);
           Columns columns(file);
-          if (swmr) file.StartSwmrWrite();
           for (std::int64_t rows = 0;; rows += kBatch) {
             AppendBatch(columns, rows);
             shared[0] = 1;
@@ -375,15 +337,15 @@ TEST(H5Crash, DISABLED_KillAtRandomMoments) {
       const std::int64_t flushed = shared[1];
       int status = 0;
       ::waitpid(child, &status, 0);
-      if (Inspect(path, swmr, flushed) == Outcome::kIntact) {
+      if (Inspect(path, flushed) == Outcome::kIntact) {
         ++intact[in_flush ? 1 : 0];
       } else {
         ++damaged[in_flush ? 1 : 0];
       }
     }
-    std::cout << (swmr ? "V110+SWMR" : "V18") << ": killed outside H5Fflush " << intact[0]
-              << " intact / " << damaged[0] << " damaged; killed inside H5Fflush " << intact[1]
-              << " intact / " << damaged[1] << " damaged\n";
+    std::cout << "killed outside H5Fflush " << intact[0] << " intact / " << damaged[0]
+              << " damaged; killed inside H5Fflush " << intact[1] << " intact / " << damaged[1]
+              << " damaged\n";
   }
   ::munmap(const_cast<std::int64_t*>(shared), 4096);
 }

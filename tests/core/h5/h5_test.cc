@@ -74,7 +74,6 @@ TEST(H5File, RoundTripsEveryElementType) {
   EXPECT_EQ(ds.path(), "/s");
   EXPECT_EQ(ds.file_name(), path);
   EXPECT_FALSE(ds.IsExtendible());
-  EXPECT_EQ(file.format(), Format::kV18);
   EXPECT_FALSE(file.writable());
 }
 
@@ -128,7 +127,6 @@ TEST(H5File, CreateModes) {
   File::Create(path).WriteDataset("x", std::vector<double>{2.0});
   const File reader = File::Open(path, OpenMode::kSwmrRead);
   EXPECT_EQ(reader.ReadDataset<double>("x"), (std::vector<double>{2.0}));
-  EXPECT_EQ(reader.format(), Format::kV18);
 }
 
 TEST(H5File, OpeningWhatIsNotAnHdf5FileIsAnInputError) {
@@ -146,7 +144,6 @@ TEST(H5File, OpeningWhatIsNotAnHdf5FileIsAnInputError) {
     }
   }
   EXPECT_THROW(File::Open(text, OpenMode::kReadWrite), InputError);
-  EXPECT_THROW(File::ClearStatusFlags(missing), InputError);
 }
 
 TEST(H5File, ErrorsNameOperationPathAndHdf5Stack) {
@@ -416,43 +413,8 @@ TEST(H5Handle, MoveOnlyAndClose) {
                ApiError);
   EXPECT_EQ(Datatype::Stored(ElementType::kInt32).Describe(), "int32");
   EXPECT_EQ(Datatype::Memory(ElementType::kString).Describe(), "string (variable-length, UTF-8)");
-  EXPECT_TRUE(PropertyList::Create(PropertyList::Class::kDatasetCreate).valid());
   // Reopening after everything closed works.
   EXPECT_EQ(File::Open(path).ReadDataset<double>("x").size(), 2u);
-}
-
-TEST(H5File, SwmrWriteAllowsAppendsOnly) {
-  TempDir dir;
-  const std::string path = dir.File("swmr.h5");
-  {
-    File file = File::Create(path, CreateMode::kTruncate, Format::kV110);
-    EXPECT_EQ(file.format(), Format::kV110);
-    Dataset column = file.CreateExtendible<double>("trials/wall_time_s");
-    Group trials = file.OpenGroup("trials");
-    file.StartSwmrWrite();
-    EXPECT_TRUE(file.IsSwmrWrite());
-    column.Append(std::vector<double>{1.0, 2.0});
-    file.Flush();
-    EXPECT_THROW(file.CreateGroup("trajectories"), ApiError);
-    EXPECT_THROW(trials.SetAttribute("x", 1.0), ApiError);
-    EXPECT_THROW(file.WriteDataset("late", std::vector<double>{1.0}), ApiError);
-    column.Append(std::vector<double>{3.0});
-    column.Flush();
-    file.Close();
-  }
-  EXPECT_EQ(File::Open(path).ReadDataset<double>("trials/wall_time_s"),
-            (std::vector<double>{1.0, 2.0, 3.0}));
-  EXPECT_EQ(File::Open(path, OpenMode::kSwmrRead).ReadDataset<double>("trials/wall_time_s").size(),
-            3u);
-  File reopened = File::Open(path, OpenMode::kReadWrite);
-  EXPECT_EQ(reopened.format(), Format::kV110);
-  reopened.StartSwmrWrite();
-  reopened.OpenDataset("trials/wall_time_s").Append(std::vector<double>{4.0});
-  reopened.Close();
-  EXPECT_EQ(File::Open(path).OpenDataset("trials/wall_time_s").Rows(), 4u);
-  File v18 = File::Create(dir.File("v18.h5"));
-  EXPECT_THROW(v18.StartSwmrWrite(), ApiError);
-  EXPECT_THROW(File::Open(path).StartSwmrWrite(), ApiError);
 }
 
 TEST(H5File, SyncWritesToStableStorage) {
