@@ -19,14 +19,36 @@ struct CheckArgs {
   std::string store_path;
   std::string criteria_path;
   std::string junit_path;
+  bool allow_incomplete = false;
 };
 
 int RunCheck(const CheckArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  OutputFile junit(args.junit_path);  // validates the path before any work
+  // Validates the path before any work.
+  OutputFile junit(
+      args.junit_path, "--junit",
+      {{args.store_path, "the campaign store"}, {args.criteria_path, "the criteria file"}});
   const reports::Criteria criteria = reports::load_criteria(args.criteria_path);
   const reports::Store store = reports::read_store(args.store_path);
-  const std::vector<reports::CriterionResult> results = reports::evaluate_criteria(criteria, store);
+  std::vector<reports::CriterionResult> results = reports::evaluate_criteria(criteria, store);
+  if (store.complete.has_value() && !*store.complete) {
+    // A store whose campaign has not finished gates nothing by default.
+    reports::CriterionResult r;
+    r.criterion.name = "the store is complete";
+    r.criterion.kind = reports::Criterion::Kind::kStatistic;
+    r.criterion.metric = "complete";
+    r.criterion.statistic = "attribute";
+    r.measured = 0.0;
+    r.bound = "= 1 (/@complete; allow 0 with --allow-incomplete)";
+    r.passed = args.allow_incomplete;
+    r.message =
+        fmt::format("the store holds {} of {} planned trials and its campaign is not complete; {}",
+                    store.trials(), store.trials_planned,
+                    args.allow_incomplete ? "allowed by --allow-incomplete"
+                                          : "finish it with 'corridor run ... --resume' or pass "
+                                            "--allow-incomplete");
+    results.insert(results.begin(), std::move(r));
+  }
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::size_t failed = 0;
@@ -43,7 +65,10 @@ int RunCheck(const CheckArgs& args) {
       std::ofstream out(junit.temporary_path(), std::ios::binary);
       reports::write_junit(out, criteria, store, results, elapsed);
       out.flush();
-      if (!out) throw std::runtime_error("cannot write " + junit.temporary_path());
+      if (!out) {
+        throw std::runtime_error(
+            fmt::format("cannot write the JUnit file '{}' (--junit)", junit.temporary_path()));
+      }
     }
     junit.Commit();
   }
@@ -59,6 +84,8 @@ void RegisterCheck(CLI::App& app, Action& action) {
   cmd->add_option("campaign", args->store_path, "Campaign store (HDF5)")->required();
   cmd->add_option("--criteria", args->criteria_path, "Criteria file (YAML)")->required();
   cmd->add_option("--junit", args->junit_path, "Write the results as JUnit XML to this file");
+  cmd->add_flag("--allow-incomplete", args->allow_incomplete,
+                "Do not fail the gate because the store's campaign is incomplete");
   cmd->callback([args, &action]() { action = [args]() { return RunCheck(*args); }; });
 }
 

@@ -28,6 +28,21 @@ int Main(int argc, char** argv) {
   RegisterCheck(app, action);
   RegisterCompare(app, action);
 
+  // A first word that is neither an option nor a command is a misspelt
+  // command; CLI11 would only say that a subcommand is required.
+  std::string names;
+  bool known = false;
+  for (CLI::App* sub : app.get_subcommands({})) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+    if (argc > 1 && sub->check_name(argv[1])) known = true;
+  }
+  if (argc > 1 && argv[1][0] != '-' && !known) {
+    std::cerr << fmt::format(
+        "corridor: command line: unknown command '{}'; expected one of: {}\n"
+        "Run 'corridor --help' for usage.\n",
+        argv[1], names);
+    return kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

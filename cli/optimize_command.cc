@@ -49,16 +49,9 @@ int RunOptimize(const OptimizeArgs& args) {
     }
     settings.intervals = *args.nodes;
   }
-  if (!args.export_dir.empty()) {
-    std::error_code ec;
-    if (std::filesystem::exists(args.export_dir, ec) &&
-        !std::filesystem::is_directory(args.export_dir, ec)) {
-      throw InputError("command line", 0, "--export-socp",
-                       fmt::format("'{}' exists and is not a directory", args.export_dir));
-    }
-  }
+  if (!args.export_dir.empty()) CheckWritableOutputDirectory(args.export_dir, "--export-socp");
   settings.export_directory = args.export_dir;
-  OutputFile out(args.out_path);
+  OutputFile out(args.out_path, "--out", {{args.mission_path, "the mission file"}});
   const models::EntryModel model(m.model);
   const scp::ScpProblem problem = scp::ProblemFromMission(m, model.scaling());
   const scp::ScpResult result = scp::Optimize(model, problem, settings);

@@ -13,9 +13,12 @@ namespace corridor::cli {
 
 namespace fs = std::filesystem;
 
-OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
+OutputFile::OutputFile(std::string path, const std::string& field,
+                       const std::vector<NamedInput>& inputs)
+    : path_(std::move(path)) {
   if (path_.empty()) return;
-  CheckWritableOutputPath(path_, "--out");
+  CheckWritableOutputPath(path_, field);
+  CheckOutputIsNotInput(path_, field, inputs);
   const fs::path target(path_);
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   temporary_ = (dir / fmt::format(".{}.tmp-{}", target.filename().string(), ::getpid())).string();

@@ -8,7 +8,9 @@
 // removed and the destination is untouched.
 
 #include <string>
+#include <vector>
 
+#include "core/common/files.h"
 #include "core/mission/mission.h"
 #include "core/plant/trajectory.h"
 
@@ -16,9 +18,11 @@ namespace corridor::cli {
 
 class OutputFile {
  public:
-  // An empty `path` disables output. Throws InputError (field --out) when the
-  // directory does not exist or is not writable, or the path is a directory.
-  explicit OutputFile(std::string path);
+  // An empty `path` disables output. Throws InputError (naming the flag
+  // `field`) when the directory does not exist or is not writable, the path
+  // is a directory, or it names one of `inputs` (the files the command reads).
+  explicit OutputFile(std::string path, const std::string& field = "--out",
+                      const std::vector<NamedInput>& inputs = {});
   ~OutputFile();
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
@@ -26,7 +30,9 @@ class OutputFile {
   bool enabled() const { return !path_.empty(); }
   const std::string& path() const { return path_; }
   const std::string& temporary_path() const { return temporary_; }
-  // Atomically moves the temporary file to the destination.
+  // Atomically moves the temporary file to the destination. Throws
+  // std::runtime_error naming the file when it cannot (the temporary file is
+  // then removed by the destructor).
   void Commit();
 
  private:

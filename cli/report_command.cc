@@ -10,6 +10,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "core/common/error.h"
+#include "core/common/files.h"
 #include "reports/html.h"
 #include "reports/plots.h"
 #include "reports/report.h"
@@ -20,13 +21,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The largest --worst: more rows than any report reader wants.
+constexpr long long kMaxWorst = 100000;
+
 struct ReportArgs {
   std::string store_path;
   std::string out_dir;
   bool json = false;
   double confidence = 0.95;
   double target = 0.9973;
-  std::size_t worst = 10;
+  long long worst = 10;
 };
 
 std::string Pct(double p) { return fmt::format("{:.4f} %", 100.0 * p); }
@@ -81,29 +85,19 @@ int RunReport(const ReportArgs& args) {
     throw InputError("command line", 0, "--target",
                      "expected a probability strictly between 0 and 1 (for example 0.9973)");
   }
-  // Check the output directory's parent before any work.
-  if (!args.out_dir.empty()) {
-    std::error_code ec;
-    const fs::path dir(args.out_dir);
-    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-      throw InputError("command line", 0, "--out",
-                       fmt::format("expected a directory; '{}' is a file", args.out_dir));
-    }
-    fs::path parent = dir.parent_path();
-    if (parent.empty()) parent = ".";
-    if (!fs::is_directory(parent, ec)) {
-      throw InputError(
-          "command line", 0, "--out",
-          fmt::format("expected a directory whose parent exists; '{}' does not", parent.string()));
-    }
+  if (args.worst < 0 || args.worst > kMaxWorst) {
+    throw InputError("command line", 0, "--worst",
+                     fmt::format("expected a count in [0, {}], got {}", kMaxWorst, args.worst));
   }
+  // Check the output directory (or its parent) before any work.
+  if (!args.out_dir.empty()) CheckWritableOutputDirectory(args.out_dir, "--out");
   reports::ReadOptions read;
   read.trajectories = !args.out_dir.empty();
   const reports::Store store = reports::read_store(args.store_path, read);
   reports::ReportOptions options;
   options.confidence = args.confidence;
   options.target_probability = args.target;
-  options.worst_trials = args.worst;
+  options.worst_trials = static_cast<std::size_t>(args.worst);
   const reports::Report report = reports::build_report(store, options);
   const nlohmann::json json = reports::report_json(report);
 

@@ -9,6 +9,7 @@
 #include "cli/output.h"
 #include "core/common/error.h"
 #include "montecarlo/rerun.h"
+#include "montecarlo/store.h"
 
 namespace corridor::cli {
 namespace {
@@ -21,7 +22,10 @@ struct RerunArgs {
 };
 
 int RunRerun(const RerunArgs& args) {
-  OutputFile out(args.out_path);  // validates the path before the flight
+  // Validates the path before the flight.
+  OutputFile out(args.out_path, "--out",
+                 {{args.store_path, "the campaign store"},
+                  {montecarlo::JournalPath(args.store_path), "the store's journal"}});
   const montecarlo::RerunResult r = montecarlo::RerunTrial(args.store_path, args.trial);
   const guidance::TrialOutcome& o = r.flown.outcome;
   if (out.enabled()) {

@@ -30,7 +30,7 @@ extern "C" void OnStopSignal(int signal_number) {
 struct RunArgs {
   std::string campaign_path;
   std::optional<long long> trials;
-  int threads = 0;
+  long long threads = 0;
   std::string out_path;
   bool resume = false;
   double checkpoint_s = 10.0;
@@ -39,10 +39,6 @@ struct RunArgs {
 
 int RunRun(const RunArgs& args) {
   const montecarlo::CampaignConfig config = montecarlo::LoadCampaign(args.campaign_path);
-  if (args.trials && *args.trials < 1) {
-    throw InputError("command line", 0, "--trials", "a positive number of trials");
-  }
-  if (args.threads < 0) throw InputError("command line", 0, "--threads", "a positive thread count");
   if (!(args.checkpoint_s >= 0.0)) {
     throw InputError("command line", 0, "--checkpoint-s", "a non-negative number of seconds");
   }
@@ -53,7 +49,12 @@ int RunRun(const RunArgs& args) {
     options.out_path = std::filesystem::path(args.campaign_path).stem().string() + ".h5";
   }
   options.resume = args.resume;
-  options.threads = args.threads;
+  if (args.threads < 0 || args.threads > montecarlo::kMaxThreads) {
+    throw InputError("command line", 0, "--threads",
+                     fmt::format("expected a thread count in [1, {}] (or 0 for every core), got {}",
+                                 montecarlo::kMaxThreads, args.threads));
+  }
+  options.threads = static_cast<int>(args.threads);
   if (args.trials) options.trials = *args.trials;
   options.checkpoint_interval_s = args.checkpoint_s;
   options.progress = !args.quiet;
@@ -78,7 +79,13 @@ int RunRun(const RunArgs& args) {
                            r.result.failed);
   std::cout << fmt::format("wall time        {:.2f} s on {} thread(s) x {} rank(s)\n",
                            r.result.wall_time_s, r.result.threads, r.ranks);
-  if (r.result.complete) return kExitOk;
+  if (r.result.complete) {
+    // Never report success for a store that lacks trials that were flown.
+    if (r.result.trials_stored == r.result.trials_planned) return kExitOk;
+    std::cerr << fmt::format("corridor: run-time failure: the store '{}' holds {} of {} trials\n",
+                             options.out_path, r.result.trials_stored, r.result.trials_planned);
+    return kExitRuntimeFailure;
+  }
   const int signal_number = g_stop_signal;
   std::cout << fmt::format(
       "stopped          {}; continue with: corridor run {} --out {} --resume\n",

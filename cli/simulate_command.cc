@@ -100,7 +100,11 @@ int RunSimulate(const SimulateArgs& args) {
         s.reference = optimizer;
         return s;
       }();
-  OutputFile out(args.out_path);  // validates the path before the flight
+  // Validates the path before the flight.
+  OutputFile out(args.out_path, "--out",
+                 {{args.mission_path, "the mission file"},
+                  {args.dispersion, "the dispersion file"},
+                  {args.mission_change, "the mission-change file"}});
   const dispersions::TrialInputs inputs = set.Sample(ParseSeed(args.seed), 0, 1);
   const guidance::TrialSetup setup = montecarlo::MakeTrialSetup(m, inputs, change);
 

@@ -18,6 +18,9 @@
 namespace corridor::cli {
 namespace {
 
+// The largest --repeat.
+constexpr int kMaxRepeat = 1000000;
+
 struct SocpOptions {
   std::string file;
   bool json = false;
@@ -25,9 +28,10 @@ struct SocpOptions {
 };
 
 int RunSocp(const SocpOptions& options) {
-  if (options.repeat < 1) {
-    throw InputError("command line", 0, "--repeat",
-                     fmt::format("expected an integer >= 1, got {}", options.repeat));
+  if (options.repeat < 1 || options.repeat > kMaxRepeat) {
+    throw InputError(
+        "command line", 0, "--repeat",
+        fmt::format("expected an integer in [1, {}], got {}", kMaxRepeat, options.repeat));
   }
   const socp::CbfModel model = socp::ReadCbfFile(options.file);
   const socp::StandardFormProgram program = socp::ToStandardForm(model);

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/common/error.h"
+#include "core/common/files.h"
 
 namespace corridor::montecarlo {
 namespace {
@@ -18,6 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string ReadText(const std::string& path, const std::string& what) {
+  CheckInputFile(path, "a " + what);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", fmt::format("cannot open the {} for reading", what));
   std::ostringstream s;
@@ -129,6 +131,12 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
     fs::path p(mission_entry);
     if (p.is_relative()) p = fs::path(base_dir) / p;
     std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      throw InputError(source, root.Child("mission").line(), "mission",
+                       fmt::format("a mission file, relative to the campaign file ('{}' is a "
+                                   "directory)",
+                                   p.string()));
+    }
     if (!fs::is_regular_file(p, ec)) {
       throw InputError(source, root.Child("mission").line(), "mission",
                        fmt::format("a mission file, relative to the campaign file ('{}' does not "
@@ -147,7 +155,7 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
   }
   c.guidance_node = g;
 
-  c.trials = root.GetIntIn("trials", 1, 1000000000);
+  c.trials = root.GetIntIn("trials", 1, kMaxTrials);
   const long long seed = root.GetInt("seed");
   if (seed < 0) root.FailAt("seed", "a non-negative integer");
   c.seed = static_cast<std::uint64_t>(seed);

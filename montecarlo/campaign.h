@@ -19,6 +19,10 @@
 
 namespace corridor::montecarlo {
 
+// The largest number of trials a campaign may plan (campaign file `trials`
+// and `run --trials`).
+inline constexpr std::int64_t kMaxTrials = 1000000000;
+
 // Which trials keep their full trajectory under /trajectories. The summary
 // row of every trial is always kept.
 struct RetentionPolicy {

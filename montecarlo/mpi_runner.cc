@@ -1,5 +1,12 @@
 #include "montecarlo/mpi_runner.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "core/common/error.h"
+
 #ifdef CORRIDOR_WITH_MPI
 // OpenMPI's handle macros (MPI_COMM_WORLD, MPI_BYTE, ...) are C casts.
 #pragma GCC diagnostic push
@@ -25,11 +32,43 @@
 
 namespace corridor::montecarlo {
 
+int LauncherRanks(const EnvironmentLookup& lookup) {
+  auto read = [&lookup](const char* name) -> long long {
+    const char* text = lookup(name);
+    if (text == nullptr || *text == '\0') return 0;
+    char* end = nullptr;
+    const long long v = std::strtoll(text, &end, 10);
+    return (end != nullptr && *end == '\0' && v > 0) ? v : 0;
+  };
+  long long ranks = 1;
+  for (const char* size :
+       {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "MPI_LOCALNRANKS", "MV2_COMM_WORLD_SIZE"}) {
+    ranks = std::max(ranks, read(size));
+  }
+  for (const char* rank :
+       {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK", "MV2_COMM_WORLD_RANK"}) {
+    ranks = std::max(ranks, read(rank) + 1);
+  }
+  return static_cast<int>(std::min<long long>(ranks, 1 << 30));
+}
+
+void RefuseRanksWithoutMpi(int launcher_ranks, bool mpi_available) {
+  if (launcher_ranks <= 1 || mpi_available) return;
+  throw InputError(
+      "command line", 0, "",
+      fmt::format("this process is one of {} ranks started by a parallel launcher (mpirun, srun), "
+                  "but this corridor was built without MPI, so every rank would run the whole "
+                  "campaign into the same store; build with MPI (scripts/build.sh "
+                  "-DCORRIDOR_WITH_MPI=ON) or run a single process",
+                  launcher_ranks));
+}
+
 #ifndef CORRIDOR_WITH_MPI
 
 bool MpiAvailable() { return false; }
 
 DistributedResult RunDistributed(const CampaignConfig& config, const RunOptions& options) {
+  RefuseRanksWithoutMpi(LauncherRanks(std::getenv), MpiAvailable());
   DistributedResult d;
   d.result = RunCampaign(config, options);
   return d;

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "core/common/error.h"
+#include "core/h5/error.h"
 #include "montecarlo/store.h"
 
 namespace corridor::montecarlo {
@@ -21,7 +22,41 @@ std::string CompareVectors(const std::vector<double>& a, const std::vector<doubl
   return "";
 }
 
+// Runs `read` on the store at `path`; a store HDF5 cannot read, or whose
+// datasets disagree in length, is bad input (InputError), not a run-time
+// failure.
+template <typename Read>
+auto ReadingStore(const std::string& path, Read&& read) {
+  try {
+    return read();
+  } catch (const InputError&) {
+    throw;
+  } catch (const h5::Error& e) {
+    throw InputError(path, 0, e.object_path().empty() ? "/" : e.object_path(),
+                     fmt::format("expected a readable campaign store ({})", e.what()));
+  } catch (const ApiError& e) {
+    // A row index past a dataset's end: the store's datasets disagree.
+    throw InputError(path, 0, "",
+                     fmt::format("expected a campaign store whose datasets have the rows its "
+                                 "/trials/trial_index lists ({})",
+                                 e.what()));
+  } catch (const std::out_of_range& e) {
+    throw InputError(path, 0, "",
+                     fmt::format("expected a campaign store whose datasets have the rows its "
+                                 "/trials/trial_index and /cycles/trial_index list ({})",
+                                 e.what()));
+  }
+}
+
 }  // namespace
+
+StoreInfo ReadRerunStoreInfo(const std::string& path) {
+  return ReadingStore(path, [&]() { return ReadStoreInfo(path); });
+}
+
+std::optional<TrialRecord> ReadRerunStoredTrial(const std::string& path, std::int64_t trial_index) {
+  return ReadingStore(path, [&]() { return ReadStoredTrial(path, trial_index); });
+}
 
 std::string CompareRecords(const TrialRecord& a, const TrialRecord& b) {
   if (a.trial_index != b.trial_index) return "trial_index";
@@ -65,7 +100,7 @@ std::string CompareRecords(const TrialRecord& a, const TrialRecord& b) {
 }
 
 RerunResult RerunTrial(const std::string& store_path, std::int64_t trial_index) {
-  const StoreInfo info = ReadStoreInfo(store_path);
+  const StoreInfo info = ReadRerunStoreInfo(store_path);
   if (trial_index < 0 || trial_index >= info.trials_planned) {
     throw InputError(
         "command line", 0, "--trial",
@@ -86,7 +121,7 @@ RerunResult RerunTrial(const std::string& store_path, std::int64_t trial_index) 
   r.flown = FlyTrial(r.config, *g, trial_index, info.trials_planned);
   guidance::TrialOutcome copy = r.flown.outcome;
   r.record = MakeRecord(trial_index, r.flown.inputs, std::move(copy), true);
-  r.stored = ReadStoredTrial(store_path, trial_index);
+  r.stored = ReadRerunStoredTrial(store_path, trial_index);
   if (!r.stored) {
     r.mismatch = "the store has no row for this trial";
   } else {

@@ -31,9 +31,16 @@ struct RerunResult {
   std::string mismatch;  // the first differing field, when not reproduced
 };
 
-// Throws InputError when `store_path` is not a campaign store or
-// `trial_index` is not in [0, trials_planned).
+// Throws InputError when `store_path` is not a readable campaign store (a
+// truncated or corrupt file included) or `trial_index` is not in
+// [0, trials_planned).
 RerunResult RerunTrial(const std::string& store_path, std::int64_t trial_index);
+
+// ReadStoreInfo and ReadStoredTrial as rerun reads them: any failure to read
+// the store (an HDF5 error, a dataset shorter than /trials/trial_index says)
+// is InputError naming the store.
+StoreInfo ReadRerunStoreInfo(const std::string& path);
+std::optional<TrialRecord> ReadRerunStoredTrial(const std::string& path, std::int64_t trial_index);
 
 // Compares two records in every non-timing field, bitwise; the trajectory is
 // compared only when both have one. Returns the first difference, or "".

@@ -32,10 +32,13 @@
 
 namespace corridor::montecarlo {
 
+// The largest worker thread count a run accepts (`run --threads`).
+inline constexpr int kMaxThreads = 1024;
+
 struct RunOptions {
   std::string out_path;                 // the store; its journal is out_path + ".journal"
   bool resume = false;                  // continue the campaign stored at out_path
-  int threads = 0;                      // worker threads; 0 uses every core
+  int threads = 0;                      // worker threads, 0..kMaxThreads; 0 uses every core
   std::optional<std::int64_t> trials;   // overrides the campaign's `trials`
   double checkpoint_interval_s = 10.0;  // least time between two store checkpoints
   bool progress = true;                 // progress on stderr
@@ -77,7 +80,5 @@ int ThreadCount(const RunOptions& options);
 // not match the stored campaign) throws InputError before any file is
 // created or changed.
 RunResult RunCampaign(const CampaignConfig& config, const RunOptions& options);
-
-// The current time as ISO 8601 UTC ("2026-12-12T05:40:00Z").
 
 }  // namespace corridor::montecarlo

@@ -99,6 +99,15 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
   if (dir.empty()) dir = ".";
   const std::string temporary =
       (dir / fmt::format(".{}.tmp-{}", target.filename().string(), ::getpid())).string();
+  // A write that fails part way (a full disk) leaves no temporary file.
+  struct RemoveUnlessMoved {
+    const std::string& path;
+    bool moved = false;
+    ~RemoveUnlessMoved() {
+      std::error_code ignored;
+      if (!moved) fs::remove(path, ignored);
+    }
+  } cleanup{temporary};
 
   StoreWriteStats stats;
   {
@@ -221,10 +230,10 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
   std::error_code ec;
   fs::rename(temporary, out_path, ec);
   if (ec) {
-    fs::remove(temporary, ec);
     throw std::runtime_error(
         fmt::format("cannot move the store into place as '{}': {}", out_path, ec.message()));
   }
+  cleanup.moved = true;
   SyncPath(dir.string(), true);
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats;

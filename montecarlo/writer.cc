@@ -9,6 +9,7 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "montecarlo/rerun.h"
 
 namespace corridor::montecarlo {
 namespace {
@@ -25,13 +26,50 @@ void CheckOutputPath(const std::string& out) {
   CheckWritableOutputPath(out, "--out");
 }
 
+// WriteStoreFromJournal with a failure (a full disk, say) that names the
+// store first; the journal is left as it is, so --resume continues.
+StoreWriteStats WriteStore(const std::string& journal_path, const CampaignConfig& config,
+                           const std::string& out_path, bool complete) {
+  try {
+    return WriteStoreFromJournal(journal_path, config, out_path, complete);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format(
+        "cannot write the store '{}' (the journal '{}' is kept: continue with --resume once the "
+        "cause is fixed): {}",
+        out_path, journal_path, e.what()));
+  }
+}
+
 }  // namespace
 
+std::string StoreLockPath(const std::string& store_path) { return store_path + ".lock"; }
+
 RunPlan CampaignWriter::Plan(const CampaignConfig& config, const RunOptions& options) {
+  if (options.threads < 0 || options.threads > kMaxThreads) {
+    throw InputError("command line", 0, "--threads",
+                     fmt::format("expected a thread count in [1, {}] (or 0 for every core), got {}",
+                                 kMaxThreads, options.threads));
+  }
+  if (options.trials && (*options.trials < 1 || *options.trials > kMaxTrials)) {
+    throw InputError(
+        "command line", 0, "--trials",
+        fmt::format("expected a number of trials in [1, {}], got {}", kMaxTrials, *options.trials));
+  }
   CheckOutputPath(options.out_path);
+  CheckOutputIsNotInput(
+      options.out_path, "--out",
+      {{config.source, "the campaign file"}, {config.mission.source, "the mission file"}});
+  CheckOutputIsNotInput(
+      JournalPath(options.out_path), "--out",
+      {{config.source, "the campaign file"}, {config.mission.source, "the mission file"}});
   const std::string journal_path = JournalPath(options.out_path);
   std::error_code ec;
   RunPlan p;
+  p.lock = std::make_shared<FileLock>(
+      StoreLockPath(options.out_path),
+      fmt::format("another 'corridor run' is writing the store '{}'", options.out_path));
   if (config.retention.mode == RetentionPolicy::Mode::kWorst) {
     p.worst.emplace(static_cast<std::size_t>(config.retention.worst),
                     LargerIsWorse(config.retention.metric));
@@ -39,9 +77,6 @@ RunPlan CampaignWriter::Plan(const CampaignConfig& config, const RunOptions& opt
   if (!options.resume) {
     p.header.seed = config.seed;
     p.header.trials_planned = options.trials ? *options.trials : config.trials;
-    if (p.header.trials_planned < 1) {
-      throw InputError("command line", 0, "--trials", "a positive number of trials");
-    }
     p.header.created_utc = UtcNow();
     p.header.config_yaml = config.text;
     p.header.mission_yaml = config.mission.text;
@@ -49,7 +84,7 @@ RunPlan CampaignWriter::Plan(const CampaignConfig& config, const RunOptions& opt
   }
   if (!fs::exists(journal_path, ec)) {
     if (fs::exists(options.out_path, ec)) {
-      const StoreInfo info = ReadStoreInfo(options.out_path);
+      const StoreInfo info = ReadRerunStoreInfo(options.out_path);
       if (info.config_yaml != config.text) {
         throw InputError(config.source, 0, "",
                          "the campaign file differs from the configuration stored in '" +
@@ -109,7 +144,7 @@ CampaignWriter::CampaignWriter(const CampaignConfig& config, const RunOptions& o
     fs::remove(journal_path_, ec);
     journal_.emplace(journal_path_, plan_.header);
   }
-  store_ = WriteStoreFromJournal(journal_path_, config_, options_.out_path, false);
+  store_ = WriteStore(journal_path_, config_, options_.out_path, false);
   last_checkpoint_ = Clock::now();
   last_progress_ = last_checkpoint_;
 }
@@ -139,7 +174,7 @@ void CampaignWriter::MaybeCheckpoint() {
   const double due_s = std::max(options_.checkpoint_interval_s, 10.0 * store_.seconds);
   if (Seconds(last_checkpoint_, Clock::now()) < due_s) return;
   journal_->Sync();
-  store_ = WriteStoreFromJournal(journal_path_, config_, options_.out_path, false);
+  store_ = WriteStore(journal_path_, config_, options_.out_path, false);
   last_checkpoint_ = Clock::now();
 }
 
@@ -173,8 +208,14 @@ RunResult CampaignWriter::Finish(bool stopped) {
   journal_->Sync();
   const std::int64_t planned = plan_.header.trials_planned;
   const bool complete = plan_.committed == planned;
-  store_ = WriteStoreFromJournal(journal_path_, config_, options_.out_path, complete);
+  store_ = WriteStore(journal_path_, config_, options_.out_path, complete);
   journal_.reset();
+  if (store_.trials != plan_.committed) {
+    throw std::runtime_error(fmt::format(
+        "the store '{}' holds {} trials but {} were committed to its journal '{}'; the journal "
+        "is kept: continue with --resume",
+        options_.out_path, store_.trials, plan_.committed, journal_path_));
+  }
   if (complete) {
     std::error_code ec;
     fs::remove(journal_path_, ec);

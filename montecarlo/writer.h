@@ -12,10 +12,12 @@
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/common/files.h"
 #include "montecarlo/campaign.h"
 #include "montecarlo/record.h"
 #include "montecarlo/runner.h"
@@ -32,12 +34,21 @@ struct RunPlan {
   std::optional<WorstSet> worst;
   bool nothing_to_do = false;  // --resume of a complete store
   std::int64_t stored_when_complete = 0;
+  // The store's lock (StoreLockPath), held from Plan() until the plan and
+  // the writer it moves into are destroyed.
+  std::shared_ptr<FileLock> lock;
 };
+
+// The lock file of a store: one process at a time plans, writes or resumes
+// a store and its journal.
+std::string StoreLockPath(const std::string& store_path);
 
 class CampaignWriter {
  public:
   // Validates the output path, the trial count and, for a resume, that the
-  // journal belongs to this campaign (InputError otherwise). Reads only.
+  // journal belongs to this campaign (InputError otherwise), after taking
+  // the store's lock (InputError at once when another process holds it).
+  // Writes nothing but the lock file, which goes with the lock.
   static RunPlan Plan(const CampaignConfig& config, const RunOptions& options);
 
   // Opens the journal (truncating it to the resume point, or creating it)
@@ -61,6 +72,8 @@ class CampaignWriter {
   void ShowProgress();
   // Writes the final store (complete when every planned trial is committed),
   // removes the journal of a complete campaign and fills in the result.
+  // Throws std::runtime_error (keeping the journal) when the store written
+  // does not hold every committed trial.
   RunResult Finish(bool stopped);
 
  private:

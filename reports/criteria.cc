@@ -208,7 +208,8 @@ std::vector<CriterionResult> evaluate_criteria(const Criteria& criteria, const S
       }
       std::size_t count = 0;
       r.measured = Statistic(c.statistic, *values, count);
-      r.passed = !std::isnan(r.measured) && (!c.at_most || r.measured <= *c.at_most) &&
+      // A statistic over no values demonstrates nothing: it fails.
+      r.passed = count > 0 && !std::isnan(r.measured) && (!c.at_most || r.measured <= *c.at_most) &&
                  (!c.at_least || r.measured >= *c.at_least);
       if (c.at_most && c.at_least) {
         r.bound = fmt::format("in [{}, {}]", G(*c.at_least), G(*c.at_most));
@@ -217,9 +218,13 @@ std::vector<CriterionResult> evaluate_criteria(const Criteria& criteria, const S
       } else {
         r.bound = fmt::format(">= {}", G(*c.at_least));
       }
-      r.message =
-          fmt::format("{} of {} over {} values is {}; expected {}: {}", c.statistic, c.metric,
-                      count, G(r.measured), r.bound, r.passed ? "holds" : "does not hold");
+      r.message = count == 0 ? fmt::format(
+                                   "{} of {} over no values (the store has no value of it); "
+                                   "expected {}: does not hold",
+                                   c.statistic, c.metric, r.bound)
+                             : fmt::format("{} of {} over {} values is {}; expected {}: {}",
+                                           c.statistic, c.metric, count, G(r.measured), r.bound,
+                                           r.passed ? "holds" : "does not hold");
     }
     results.push_back(std::move(r));
   }

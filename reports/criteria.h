@@ -20,7 +20,8 @@
 // least probability_at_least. A statistic criterion measures the statistic of
 // the metric's non-NaN values (pN is the N-th percentile, numpy's linear
 // rule; sum and nonzero give 0 for no values, the others NaN) and passes
-// when the value is within the bounds; a NaN measurement never passes.
+// when the value is within the bounds; a NaN measurement, and a statistic
+// over no values (whatever it measures), never passes.
 //
 // Every mistake in a criteria file, and a metric the store does not have,
 // throws InputError naming the file, the line and the field.

@@ -238,6 +238,42 @@ double Store::limit(const std::string& constraint) const {
   return kNaN;
 }
 
+namespace {
+
+// Rows are trials 0 <= k < trials_planned in increasing order, each once, and
+// the trials_stored attribute (when present) counts them.
+void ValidateTrialIndex(const h5::File& file, const std::string& path, const Store& store) {
+  if (store.trials_planned < 0) Bad(path, "/@trials_planned", "a non-negative trial count");
+  for (std::size_t i = 0; i < store.trial_index.size(); ++i) {
+    const std::int64_t k = store.trial_index[i];
+    if (k < 0 || k >= store.trials_planned) {
+      Bad(path, "/trials/trial_index",
+          fmt::format("trial indices in [0, {}) (trials_planned); row {} holds {}",
+                      store.trials_planned, i, k));
+    }
+    if (i > 0 && k <= store.trial_index[i - 1]) {
+      Bad(path, "/trials/trial_index",
+          fmt::format("distinct trial indices in increasing order; row {} holds {} after {}", i, k,
+                      store.trial_index[i - 1]));
+    }
+  }
+  if (file.HasAttribute("trials_stored")) {
+    std::int64_t stored = 0;
+    try {
+      stored = file.GetAttribute<std::int64_t>("trials_stored");
+    } catch (const h5::Error&) {
+      Bad(path, "/@trials_stored", "an integer attribute (the number of /trials rows)");
+    }
+    if (stored != static_cast<std::int64_t>(store.trial_index.size())) {
+      Bad(path, "/@trials_stored",
+          fmt::format("the number of /trials rows ({}), found {}", store.trial_index.size(),
+                      stored));
+    }
+  }
+}
+
+}  // namespace
+
 Store read_store(const std::string& path, const ReadOptions& options) {
   // File::Open throws InputError for a missing or non-HDF5 path. A store that
   // a campaign is still writing (or whose writer died) in SWMR mode is read
@@ -298,6 +334,7 @@ Store read_store(const std::string& path, const ReadOptions& options) {
       }
     }
     store.trial_index = AsIntegers(store.find("trial_index")->values, path, "/trials/trial_index");
+    ValidateTrialIndex(file, path, store);
     store.status = AsIntegers(store.find("status")->values, path, "/trials/status");
     {
       const h5::Dataset reasons = trials.OpenDataset("failure_reason");

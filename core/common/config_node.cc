@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <regex>
 #include <sstream>
+
+#include "core/common/files.h"
 
 namespace corridor {
 namespace {
@@ -18,9 +21,28 @@ std::string Describe(const YAML::Node& node) {
   return fmt::format("'{}'", node.Scalar());
 }
 
+// A quoted scalar ('40', "40") is a string, never a number or a boolean.
+bool IsQuoted(const YAML::Node& node) { return node.Tag() == "!"; }
+
+// Plain decimal notation: YAML's hexadecimal (0x8), octal (0o10) and special
+// values (.inf, .nan) are not numbers of a Corridor file.
+bool IsDecimalNumber(const std::string& text) {
+  static const std::regex kNumber(R"([-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?)");
+  return std::regex_match(text, kNumber);
+}
+bool IsDecimalInteger(const std::string& text) {
+  static const std::regex kInteger(R"([-+]?[0-9]+)");
+  return std::regex_match(text, kInteger);
+}
+
+std::string Quoted(const YAML::Node& node) {
+  return fmt::format("the quoted string '{}' (write it without quotes)", node.Scalar());
+}
+
 }  // namespace
 
 ConfigNode ConfigNode::LoadFile(const std::string& path) {
+  CheckInputFile(path, "a YAML file");
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open the file for reading");
   std::stringstream buffer;
@@ -54,7 +76,7 @@ std::string ConfigNode::ChildPath(const std::string& key) const {
 }
 
 bool ConfigNode::Has(const std::string& key) const {
-  return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+  return node_.IsMap() && node_[key].IsDefined();
 }
 
 std::vector<std::string> ConfigNode::Keys() const {
@@ -118,6 +140,10 @@ std::vector<ConfigNode> ConfigNode::Elements() const {
 
 double ConfigNode::AsDouble() const {
   if (!node_.IsScalar()) Fail(fmt::format("expected a number, found {}", Describe(node_)));
+  if (IsQuoted(node_)) Fail("expected a number, found " + Quoted(node_));
+  if (!IsDecimalNumber(node_.Scalar())) {
+    Fail(fmt::format("expected a decimal number, found {}", Describe(node_)));
+  }
   double value = 0.0;
   try {
     value = node_.as<double>();
@@ -131,6 +157,10 @@ double ConfigNode::AsDouble() const {
 
 long long ConfigNode::AsInt() const {
   if (!node_.IsScalar()) Fail(fmt::format("expected an integer, found {}", Describe(node_)));
+  if (IsQuoted(node_)) Fail("expected an integer, found " + Quoted(node_));
+  if (!IsDecimalInteger(node_.Scalar())) {
+    Fail(fmt::format("expected a decimal integer, found {}", Describe(node_)));
+  }
   try {
     return node_.as<long long>();
   } catch (const YAML::Exception&) {
@@ -140,6 +170,7 @@ long long ConfigNode::AsInt() const {
 
 bool ConfigNode::AsBool() const {
   if (!node_.IsScalar()) Fail(fmt::format("expected true or false, found {}", Describe(node_)));
+  if (IsQuoted(node_)) Fail("expected true or false, found " + Quoted(node_));
   try {
     return node_.as<bool>();
   } catch (const YAML::Exception&) {

@@ -38,6 +38,9 @@ class ConfigNode {
   bool IsMap() const { return node_.IsMap(); }
   bool IsSequence() const { return node_.IsSequence(); }
   bool IsScalar() const { return node_.IsScalar(); }
+  // True when the mapping has `key`, also with an empty or `~` value: such a
+  // value is given, and the typed getters reject it, rather than silently
+  // taking the default.
   bool Has(const std::string& key) const;
   std::size_t size() const { return node_.size(); }
   // Keys of a mapping, in file order.
@@ -55,7 +58,8 @@ class ConfigNode {
   ConfigNode Element(std::size_t i) const;
   std::vector<ConfigNode> Elements() const;
 
-  // Scalar conversions of this node.
+  // Scalar conversions of this node. Numbers and booleans must be plain
+  // (unquoted) scalars; numbers must be in decimal notation.
   double AsDouble() const;
   long long AsInt() const;
   bool AsBool() const;

@@ -1,6 +1,7 @@
 #include "core/guidance/closed_loop.h"
 
 #include <fmt/format.h>
+#include <algorithm>
 
 #include <chrono>
 #include <exception>
@@ -294,6 +295,15 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
             fmt::format("the flight ended early ({}) at t = {:.1f} s",
                         plant::ToString(summary.termination), summary.final_state.time_s);
       }
+    }
+    // A flight whose every cycle fell back was never guided: not ok.
+    if (out.status == TrialStatus::kOk && !out.cycles.empty() &&
+        std::all_of(out.cycles.begin(), out.cycles.end(),
+                    [](const CycleRecord& c) { return c.fallback; })) {
+      out.status = TrialStatus::kGuidanceFailure;
+      out.failure_reason =
+          fmt::format("every one of the {} guidance cycles fell back (no usable guidance solution)",
+                      out.cycles.size());
     }
   } catch (const std::exception& e) {
     out.status = TrialStatus::kException;

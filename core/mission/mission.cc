@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/common/files.h"
+
 namespace corridor::mission {
 namespace {
 
@@ -164,6 +166,7 @@ Mission ParseMission(const ConfigNode& root, const std::string& text) {
 }
 
 Mission LoadMission(const std::string& path) {
+  CheckInputFile(path, "a mission file");
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open the mission file for reading");
   std::stringstream buffer;

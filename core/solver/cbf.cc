@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <string_view>
 
 #include "core/common/error.h"
+#include "core/common/files.h"
 
 namespace corridor::socp {
 namespace {
@@ -124,6 +126,10 @@ void ParseConeSection(LineReader& reader, const std::string& keyword, int& total
   total = reader.Int(0, keyword, "dimension");
   const int count = reader.Int(1, keyword, "number of cone blocks");
   if (total < 0 || count < 0) reader.Fail(keyword, "dimension and block count must be >= 0");
+  if (total > kCbfMaxDimension) {
+    reader.Fail(keyword,
+                fmt::format("dimension {} exceeds the limit of {}", total, kCbfMaxDimension));
+  }
   if (count > total) reader.Fail(keyword, "more cone blocks than the dimension allows");
   long long sum = 0;
   for (int k = 0; k < count; ++k) {
@@ -158,6 +164,9 @@ int ParseCount(LineReader& reader, const std::string& keyword) {
   reader.ExpectCount(1, keyword, "the number of entries");
   const int count = reader.Int(0, keyword, "number of entries");
   if (count < 0) reader.Fail(keyword, "the number of entries must be >= 0");
+  if (count > kCbfMaxEntries) {
+    reader.Fail(keyword, fmt::format("{} entries exceed the limit of {}", count, kCbfMaxEntries));
+  }
   return count;
 }
 
@@ -167,6 +176,10 @@ void CheckIndex(const LineReader& reader, const std::string& keyword, int index,
     reader.Fail(keyword, fmt::format("{} index {} out of range [0, {})", what, index, size));
   }
 }
+
+// Room reserved up front for a section's entries: the count a header claims
+// is only trusted as far as the lines that follow bear it out.
+std::size_t Reservation(int count) { return static_cast<std::size_t>(std::min(count, 4096)); }
 
 // An affine expression terms'x + constant.
 struct Affine {
@@ -246,7 +259,7 @@ CbfModel ParseCbf(std::istream& in, const std::string& source) {
       once(have_obja, keyword);
       if (!have_var) reader.Fail(keyword, "OBJACOORD must come after VAR");
       const int count = ParseCount(reader, keyword);
-      model.objective_a.reserve(static_cast<std::size_t>(count));
+      model.objective_a.reserve(Reservation(count));
       for (int k = 0; k < count; ++k) {
         reader.Require(keyword, "an entry '<variable> <value>'");
         reader.ExpectCount(2, keyword, "an entry '<variable> <value>'");
@@ -263,7 +276,7 @@ CbfModel ParseCbf(std::istream& in, const std::string& source) {
       once(have_a, keyword);
       if (!have_var || !have_con) reader.Fail(keyword, "ACOORD must come after VAR and CON");
       const int count = ParseCount(reader, keyword);
-      model.a.reserve(static_cast<std::size_t>(count));
+      model.a.reserve(Reservation(count));
       for (int k = 0; k < count; ++k) {
         reader.Require(keyword, "an entry '<constraint> <variable> <value>'");
         reader.ExpectCount(3, keyword, "an entry '<constraint> <variable> <value>'");
@@ -277,7 +290,7 @@ CbfModel ParseCbf(std::istream& in, const std::string& source) {
       once(have_b, keyword);
       if (!have_con) reader.Fail(keyword, "BCOORD must come after CON");
       const int count = ParseCount(reader, keyword);
-      model.b.reserve(static_cast<std::size_t>(count));
+      model.b.reserve(Reservation(count));
       for (int k = 0; k < count; ++k) {
         reader.Require(keyword, "an entry '<constraint> <value>'");
         reader.ExpectCount(2, keyword, "an entry '<constraint> <value>'");
@@ -304,6 +317,7 @@ CbfModel ParseCbf(std::istream& in, const std::string& source) {
 }
 
 CbfModel ReadCbfFile(const std::string& path) {
+  CheckInputFile(path, "a CBF file");
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open the file for reading");
   return ParseCbf(in, path);

@@ -25,6 +25,13 @@
 
 namespace corridor::socp {
 
+// Limits of what a CBF file may declare, checked before anything is
+// allocated: the dimension of VAR or CON, and the number of entries of one
+// coordinate section (OBJACOORD, ACOORD, BCOORD). A file claiming more is
+// rejected (InputError naming the line).
+inline constexpr int kCbfMaxDimension = 1000000;
+inline constexpr int kCbfMaxEntries = 100000000;
+
 enum class CbfDomain {
   kFree,              // F
   kNonnegative,       // L+
