@@ -1,0 +1,1 @@
+../../../../configs/criteria/release.yaml

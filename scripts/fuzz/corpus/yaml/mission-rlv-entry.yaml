@@ -1,0 +1,1 @@
+../../../../configs/missions/rlv-entry.yaml
