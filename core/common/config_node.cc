@@ -35,6 +35,16 @@ bool IsDecimalInteger(const std::string& text) {
   return std::regex_match(text, kInteger);
 }
 
+// The text of a mapping key; a key that is itself a mapping or a list
+// ("? {a: 1}: x") is an error located at the key.
+std::string KeyText(const YAML::Node& key, const std::string& source) {
+  if (!key.IsScalar()) {
+    throw InputError(source, key.Mark().line >= 0 ? key.Mark().line + 1 : 0, "",
+                     fmt::format("expected a plain key, found {}", Describe(key)));
+  }
+  return key.Scalar();
+}
+
 std::string Quoted(const YAML::Node& node) {
   return fmt::format("the quoted string '{}' (write it without quotes)", node.Scalar());
 }
@@ -82,7 +92,7 @@ bool ConfigNode::Has(const std::string& key) const {
 std::vector<std::string> ConfigNode::Keys() const {
   std::vector<std::string> keys;
   if (!node_.IsMap()) return keys;
-  for (const auto& kv : node_) keys.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) keys.push_back(KeyText(kv.first, source_));
   return keys;
 }
 
@@ -98,7 +108,7 @@ void ConfigNode::ExpectOnly(const std::vector<std::string>& allowed) const {
   ExpectMap();
   std::vector<std::string> seen;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = KeyText(kv.first, source_);
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
       const int key_line = kv.first.Mark().line >= 0 ? kv.first.Mark().line + 1 : line();
       throw InputError(source_, key_line, ChildPath(key), "duplicate key (given more than once)");
@@ -142,7 +152,7 @@ double ConfigNode::AsDouble() const {
   if (!node_.IsScalar()) Fail(fmt::format("expected a number, found {}", Describe(node_)));
   if (IsQuoted(node_)) Fail("expected a number, found " + Quoted(node_));
   if (!IsDecimalNumber(node_.Scalar())) {
-    Fail(fmt::format("expected a decimal number, found {}", Describe(node_)));
+    Fail(fmt::format("expected a number (in decimal notation), found {}", Describe(node_)));
   }
   double value = 0.0;
   try {
@@ -159,7 +169,7 @@ long long ConfigNode::AsInt() const {
   if (!node_.IsScalar()) Fail(fmt::format("expected an integer, found {}", Describe(node_)));
   if (IsQuoted(node_)) Fail("expected an integer, found " + Quoted(node_));
   if (!IsDecimalInteger(node_.Scalar())) {
-    Fail(fmt::format("expected a decimal integer, found {}", Describe(node_)));
+    Fail(fmt::format("expected an integer (in decimal notation), found {}", Describe(node_)));
   }
   try {
     return node_.as<long long>();

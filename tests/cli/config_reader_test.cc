@@ -67,6 +67,17 @@ TEST(ConfigReader, AnEmptyOptionalValueIsNotTheDefault) {
   EXPECT_EQ(ConfigNode::LoadString("y: 2\n", "f").GetDouble("x", 1.0), 1.0);
 }
 
+// Found by scripts/fuzz: a complex key escaped as a yaml-cpp exception.
+TEST(ConfigReader, AKeyThatIsAMappingIsBadInput) {
+  const std::string what = ErrorOf("? {a: 1}\n: 2\nb: 3\n", [](const ConfigNode& n) {
+    n.ExpectOnly({"b"});
+    return 0;
+  });
+  EXPECT_NE(what.find("f.yaml:1"), std::string::npos) << what;
+  EXPECT_NE(what.find("plain key"), std::string::npos) << what;
+  EXPECT_NE(ErrorOf("? [x]\n: 2\n", [](const ConfigNode& n) { return n.Keys().size(); }), "");
+}
+
 TEST(ConfigReader, ADirectoryIsNotAFile) {
   cli::test::ScratchDir dir;
   try {
