@@ -23,6 +23,7 @@
 #include "core/mission/mission.h"
 #include "core/models/entry_dynamics.h"
 #include "reports/compare.h"
+#include "core/common/files.h"
 #include "reports/html.h"
 #include "reports/plots.h"
 #include "reports/report.h"
@@ -33,13 +34,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The largest --worst: more rows than any report reader wants.
+constexpr long long kMaxWorst = 100000;
+
 struct ReportArgs {
   std::string store_path;
   std::string out_dir;
   bool json = false;
   double confidence = 0.95;
   double target = 0.9973;
-  std::size_t worst = 10;
+  long long worst = 10;
   bool pdf = false;
   std::string baseline_path;  // --baseline: warn when its campaign differs
 };
@@ -243,22 +247,12 @@ int RunReport(const ReportArgs& args) {
     throw InputError("command line", 0, "--target",
                      "expected a probability strictly between 0 and 1 (for example 0.9973)");
   }
-  // Check the output directory's parent before any work.
-  if (!args.out_dir.empty()) {
-    std::error_code ec;
-    const fs::path dir(args.out_dir);
-    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-      throw InputError("command line", 0, "--out",
-                       fmt::format("expected a directory; '{}' is a file", args.out_dir));
-    }
-    fs::path parent = dir.parent_path();
-    if (parent.empty()) parent = ".";
-    if (!fs::is_directory(parent, ec)) {
-      throw InputError(
-          "command line", 0, "--out",
-          fmt::format("expected a directory whose parent exists; '{}' does not", parent.string()));
-    }
+  if (args.worst < 0 || args.worst > kMaxWorst) {
+    throw InputError("command line", 0, "--worst",
+                     fmt::format("expected a count in [0, {}], got {}", kMaxWorst, args.worst));
   }
+  // Check the output directory (or its parent) before any work.
+  if (!args.out_dir.empty()) CheckWritableOutputDirectory(args.out_dir, "--out");
   if (args.pdf && args.out_dir.empty()) {
     throw InputError("command line", 0, "--pdf",
                      "--out DIR: the PDF is printed from DIR/report.html");
@@ -269,7 +263,7 @@ int RunReport(const ReportArgs& args) {
   reports::ReportOptions options;
   options.confidence = args.confidence;
   options.target_probability = args.target;
-  options.worst_trials = args.worst;
+  options.worst_trials = static_cast<std::size_t>(args.worst);
   if (!args.baseline_path.empty()) {
     const reports::Store baseline = reports::read_store(args.baseline_path);
     for (const std::string& d : reports::campaign_differences(baseline, store)) {
