@@ -90,6 +90,7 @@ int RunOptimize(const OptimizeArgs& args) {
   if (!result.message.empty()) j["message"] = result.message;
   j["algorithm"] = scp::ToString(settings.algorithm);
   j["nodes"] = settings.intervals;
+  j["discretization"] = scp::ToString(settings.discretization);
   j["objective"] = {{"name", scp::ToString(settings.objective)},
                     {"value", result.objective_value},
                     {"unit", settings.objective == scp::Objective::kMinHeatLoad ? "J/m^2" : "m/s"},
@@ -102,6 +103,15 @@ int RunOptimize(const OptimizeArgs& args) {
                       {"normal_load_g", v.optimized.flight.normal_load_g.value}}},
                     {"heat_load_J_m2", v.optimized.flight.heat_load_J_m2},
                     {"miss_distance_m", v.optimized.miss_distance_m}};
+  // The largest excess of each limit (fraction of the limit, 0 = held) at the
+  // optimizer's nodes and on the plant's flown samples between them.
+  auto excess_json = [](const scp::PathExcess& e) {
+    return nlohmann::json{{"heat_rate", e.heat_rate},
+                          {"dynamic_pressure", e.dynamic_pressure},
+                          {"normal_load", e.normal_load}};
+  };
+  j["limit_excess"] = {{"nodes", excess_json(v.node_excess)},
+                       {"flown", excess_json(v.flown_excess)}};
   nlohmann::json history = nlohmann::json::array();
   for (const scp::IterationRecord& h : result.history) {
     history.push_back({{"iteration", h.iteration},
@@ -142,6 +152,12 @@ int RunOptimize(const OptimizeArgs& args) {
     std::cout << fmt::format("optimizer final  h {:.1f} m, V {:.2f} m/s\n",
                              v.optimized.flight.final_state.altitude_m,
                              v.optimized.flight.final_state.speed_m_s);
+    std::cout << fmt::format(
+        "limit excess     nodes: heat {:.3f} %, q {:.3f} %, n {:.3f} %; flown (plant samples): "
+        "heat {:.3f} %, q {:.3f} %, n {:.3f} %\n",
+        100.0 * v.node_excess.heat_rate, 100.0 * v.node_excess.dynamic_pressure,
+        100.0 * v.node_excess.normal_load, 100.0 * v.flown_excess.heat_rate,
+        100.0 * v.flown_excess.dynamic_pressure, 100.0 * v.flown_excess.normal_load);
     std::cout << "--- the optimal bank history flown through the CVODE plant ---\n";
     std::cout << FlightText(m, v.propagated);
   }

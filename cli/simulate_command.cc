@@ -117,7 +117,7 @@ int RunSimulate(const SimulateArgs& args) {
     optimize_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     if (args.guidance == "open-loop") {
       law = std::make_unique<guidance::OpenLoopGuidance>(
-          m, model, scp::BankCommandOf(reference, model->scaling()));
+          m, model, scp::BankCommandOf(reference));
     } else {
       law = std::make_unique<guidance::ClosedLoopGuidance>(
           m, model, loop, args.guidance == "online", std::move(reference));

@@ -102,6 +102,8 @@ ClosedLoopGuidance::ClosedLoopGuidance(const mission::Mission& mission,
       settings_(std::move(settings)),
       online_(online),
       reference_(std::move(reference)) {
+  // The tracking law discretizes its error dynamics like the reference.
+  settings_.tracking.discretization = settings_.reference.discretization;
   settings_.Validate();
 }
 
@@ -146,9 +148,10 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
     const double t0 = setup.initial_state.time_s;
     const double tf = mission_.flight_time_s;
     const double cycle_s = (tf - t0) / settings_.cycles;
+    const scp::Discretization discretization = settings_.reference.discretization;
     scp::NodeTrajectory reference = reference_;
-    plant::BankCommand command = scp::BankCommandOf(reference, s);  // the last good command
-    scp::NodeTrajectory last_plan;                                  // the last good tracking plan
+    plant::BankCommand command = scp::BankCommandOf(reference);  // the last good command
+    scp::NodeTrajectory last_plan;                               // the last good tracking plan
     bool changed = false;
     for (int k = 0; k < settings_.cycles; ++k) {
       const double tk = t0 + k * cycle_s;
@@ -177,7 +180,7 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
       rs.initial_guess_bank_deg.reset();
       if (online_) {
         // One reference SOCP, linearized about the previous reference.
-        scp::NodeTrajectory guess = Resample(reference, tk, tf, intervals);
+        scp::NodeTrajectory guess = Resample(reference, tk, tf, intervals, discretization);
         guess.x.front() = x_nav;
         scp::ScpResult r = scp::Optimize(model, problem, rs, &guess);
         ++out.solver_calls;
@@ -212,10 +215,10 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
           rec.fallback = true;
         }
       }
-      const scp::NodeTrajectory grid = Resample(reference, tk, tf, intervals);
+      const scp::NodeTrajectory grid = Resample(reference, tk, tf, intervals, discretization);
       std::optional<scp::NodeTrajectory> about;
       if (!online_ && settings_.linearize_about_plan && last_plan.size() >= 2) {
-        about = Resample(last_plan, tk, tf, intervals);
+        about = Resample(last_plan, tk, tf, intervals, discretization);
       }
       TrackingResult tr = SolveTracking(model, grid, x_nav, mission_.limits, settings_.tracking,
                                         about ? &*about : nullptr);
@@ -235,7 +238,7 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
         scp::ScpSettings recovery_settings = rs;
         recovery_settings.max_iterations = settings_.recovery_iterations;
         const scp::NodeTrajectory flown =
-            scp::FlyOnGrid(model, recovery_problem, intervals, scp::BankCommandOf(grid, s));
+            scp::FlyOnGrid(model, recovery_problem, intervals, scp::BankCommandOf(grid));
         const scp::ScpResult r = scp::Optimize(model, recovery_problem, recovery_settings, &flown);
         out.solver_calls += std::max(1, r.iterations);
         rec.reference_iterations += IterationsOf(r);
@@ -244,7 +247,8 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
         out.solver_time_total_s += r.solver_time_s;
         out.solver_time_max_s = std::max(out.solver_time_max_s, r.solver_time_s);
         if (r.status != scp::ScpStatus::kSolverFailure && r.trajectory.size() == grid.size()) {
-          const scp::NodeTrajectory replanned = Resample(r.trajectory, tk, tf, intervals);
+          const scp::NodeTrajectory replanned =
+              Resample(r.trajectory, tk, tf, intervals, discretization);
           TrackingResult retry =
               SolveTracking(model, replanned, x_nav, mission_.limits, settings_.tracking);
           ++out.solver_calls;
@@ -265,7 +269,7 @@ TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
       }
       rec.tracking_status = socp::ToString(tr.status);
       if (tr.usable) {
-        command = scp::BankCommandOf(tr.plan, s);
+        command = scp::BankCommandOf(tr.plan);
         last_plan = tr.plan;
       } else {
         ++out.solver_failures;

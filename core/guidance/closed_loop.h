@@ -33,11 +33,8 @@ struct ClosedLoopSettings {
   // Offline guidance: linearize each cycle's tracking problem about the
   // previous cycle's plan (true) instead of about the fixed reference (false,
   // Problem 6.1 as printed). The cost still measures the distance to the
-  // reference; only the model the correction is computed with changes. On
-  // 200 Table 6.1 trials (same draws) it held dynamic pressure and normal
-  // load more often (margins up significantly, terminal flight-path and
-  // heading errors near zero) but reached the target less often (76 against
-  // 85 within 10 km), so it is off by default; see README ("Guidance details").
+  // reference; only the model the correction is computed with changes. Off
+  // by default (the campaign comparison is in docs/guidance.md).
   // Online guidance always linearizes about its fresh reference.
   bool linearize_about_plan = false;
   // Online guidance: when a cycle's reference SOCP is infeasible with the
@@ -57,10 +54,7 @@ struct ClosedLoopSettings {
   // dynamically consistent trajectory for up to this many iterations, and
   // the tracking QCQP is solved again about its result. The cycle's reference_status then reads
   // "recovery_<status>". 0 disables the re-plan (the cycle falls back to the
-  // last good command, as before). On the four Table 6.1 online trials
-  // (seed 20261212) whose targets are out of reach, which dived to 4-12 km
-  // with q up to 63 % over its limit, 10 iterations bring them to 19-23 km
-  // with q and n held; see README ("Guidance details").
+  // last good command). Measured effect: docs/guidance.md.
   int recovery_iterations = 10;
   // The per-cycle reference SOCP of online guidance (its objective, trust
   // region and solver settings; the grid and iteration count are set per cycle).

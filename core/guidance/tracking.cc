@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/common/error.h"
 #include "core/solver/cbf.h"
+#include "core/solver/problem_builder.h"
 
 #include <filesystem>
 
@@ -35,8 +37,27 @@ void TrackingSettings::Validate() const {
   solver.Validate();
 }
 
+namespace {
+
+// The time average over [a, b] of the piecewise-constant bank rate of an
+// exactly discretized trajectory (u_k held on [t_k, t_k+1], the last rate
+// held beyond the grid, the first before it).
+double AverageHeldRate(const scp::NodeTrajectory& r, double a, double b) {
+  const std::size_t last = r.size() - 2;  // the last interval
+  double integral = 0.0;
+  for (std::size_t k = 0; k <= last; ++k) {
+    const double lo = k == 0 ? -std::numeric_limits<double>::infinity() : r.time_s[k];
+    const double hi = k == last ? std::numeric_limits<double>::infinity() : r.time_s[k + 1];
+    const double overlap = std::min(b, hi) - std::max(a, lo);
+    if (overlap > 0.0) integral += overlap * r.u[k];
+  }
+  return integral / (b - a);
+}
+
+}  // namespace
+
 scp::NodeTrajectory Resample(const scp::NodeTrajectory& reference, double t0_s, double tf_s,
-                             int intervals) {
+                             int intervals, scp::Discretization discretization) {
   if (reference.size() < 2 || intervals < 1)
     throw ApiError("Resample: needs 2+ nodes and 1+ intervals");
   scp::NodeTrajectory out;
@@ -50,6 +71,12 @@ scp::NodeTrajectory Resample(const scp::NodeTrajectory& reference, double t0_s, 
     out.time_s.push_back(t);
     out.x.push_back(reference.x[k] + w * (reference.x[k + 1] - reference.x[k]));
     out.u.push_back(reference.u[k] + w * (reference.u[k + 1] - reference.u[k]));
+  }
+  if (discretization == scp::Discretization::kExact) {
+    for (int i = 0; i < intervals; ++i) {
+      const auto k2 = static_cast<std::size_t>(i);
+      out.u[k2] = AverageHeldRate(reference, out.time_s[k2], out.time_s[k2 + 1]);
+    }
   }
   return out;
 }
@@ -77,55 +104,34 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
     uoff[k] = lin.u[k] - ref.u[k];
   }
   const double dt = s.TimeToScaled(ref.time_s[1] - ref.time_s[0]);
-  // Variables: dx_i (7), du_i (1), running-cost epigraphs c_i, terminal c_T.
-  auto DX = [&](int i, int j) { return 7 * i + j; };
-  auto DU = [&](int i) { return 7 * nodes + i; };
-  auto C = [&](int i) { return 8 * nodes + i; };
-  const int CT = 9 * nodes;
-  auto SL = [&](int i) { return 9 * nodes + 1 + i; };  // path-constraint slack
-  const int n = 10 * nodes + 1;
-  std::vector<Eigen::Triplet<double, int>> a, g;
-  std::vector<double> b, h;
-  int arow = 0, grow = 0;
+  // Variables: dx_i (7), du_i (1) measured from the linearization trajectory,
+  // running-cost epigraphs c_i, terminal c_T, path-constraint slacks.
+  socp::ProblemBuilder b;
+  const scp::NodeVariables v(b, nodes);
+  const int cost = b.AddVariables(nodes);
+  const int terminal_cost = b.AddVariables(1);
+  const int slack = b.AddVariables(nodes);
+  const scp::Offset about{&lin.x, &lin.u};
+  auto entry = [](double constant, std::initializer_list<std::pair<int, double>> terms) {
+    socp::AffineExpression e(constant);
+    for (const auto& [col, c] : terms) e.Add(col, c);
+    return e;
+  };
+  auto le = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
+    b.AddInequality(entry(-rhs, terms));
+  };
   // Initial error.
   const Vector7 e0 = x_now - lin.x[0];
-  for (int j = 0; j < 7; ++j) {
-    a.emplace_back(arow++, DX(0, j), 1.0);
-    b.push_back(e0[j]);
-  }
-  // Error dynamics with the reference's trapezoidal defect d_i:
-  // dx_{i+1} - dx_i - dt/2 (A_i dx_i + A_{i+1} dx_{i+1} + B du_i + B du_{i+1}) = -d_i,
-  // d_i = x_r,i+1 - x_r,i - dt/2 (f_i + f_{i+1}).
-  std::vector<models::Matrix7> jac(static_cast<std::size_t>(nodes));
-  std::vector<Vector7> f(static_cast<std::size_t>(nodes));
-  for (int i = 0; i < nodes; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    jac[k] = model.Jacobian(lin.x[k], true);
-    f[k] = model.Drift(lin.x[k]) + model.RotationTerms(lin.x[k]);
-    f[k][models::kSigma] += lin.u[k];
-  }
-  for (int i = 0; i < m; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const Vector7 defect = lin.x[k + 1] - lin.x[k] - 0.5 * dt * (f[k] + f[k + 1]);
-    for (int j = 0; j < 7; ++j) {
-      for (int l = 0; l < 7; ++l) {
-        a.emplace_back(arow, DX(i, l), -(j == l ? 1.0 : 0.0) - 0.5 * dt * jac[k](j, l));
-        a.emplace_back(arow, DX(i + 1, l), (j == l ? 1.0 : 0.0) - 0.5 * dt * jac[k + 1](j, l));
-      }
-      if (j == models::kSigma) {
-        a.emplace_back(arow, DU(i), -0.5 * dt);
-        a.emplace_back(arow, DU(i + 1), -0.5 * dt);
-      }
-      b.push_back(-defect[j]);
-      ++arow;
-    }
-  }
+  for (int j = 0; j < 7; ++j) b.AddEquality(entry(-e0[j], {{v.state(0, j), 1.0}}));
+  // The error dynamics: the transcription's interval models about the
+  // linearization trajectory, whose own defects they include, so that the
+  // plan lin + dx is the model's prediction of the flight.
+  scp::DiscretizationOptions options;
+  options.kind = settings.discretization;
+  options.linearize_rotation = true;
+  scp::AddDynamics(b, v, scp::Discretize(model, lin.x, lin.u, dt, options), options.kind, dt,
+                   about);
   // Orthant rows.
-  auto le = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
-    for (const auto& [col, v] : terms) g.emplace_back(grow, col, v);
-    h.push_back(rhs);
-    ++grow;
-  };
   const double lim[3] = {limits.heat_rate_W_m2 * (1.0 - settings.path_margin.heat_rate),
                          limits.dynamic_pressure_Pa * (1.0 - settings.path_margin.dynamic_pressure),
                          limits.normal_load_g * (1.0 - settings.path_margin.normal_load)};
@@ -134,40 +140,25 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   const double bank_error_max = settings.bank_error_max_deg * kDegToRad;
   for (int i = 0; i < nodes; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const models::PathValues p = model.Path(lin.x[k]);
-    const double values[3] = {p.heat_rate_W_m2, p.dynamic_pressure_Pa, p.normal_load_g};
-    const Vector7* grads[3] = {&p.heat_rate_gradient, &p.dynamic_pressure_gradient,
-                               &p.normal_load_gradient};
-    for (int c = 0; c < 3; ++c) {
-      le({{DX(i, models::kR), (*grads[c])[models::kR] / lim[c]},
-          {DX(i, models::kV), (*grads[c])[models::kV] / lim[c]},
-          {SL(i), -1.0}},
-         1.0 - values[c] / lim[c]);
-    }
-    le({{SL(i), -1.0}}, 0.0);
-    le({{DX(i, models::kSigma), 1.0}}, bank_error_max - off[k][models::kSigma]);
-    le({{DX(i, models::kSigma), -1.0}}, bank_error_max + off[k][models::kSigma]);
-    le({{DX(i, models::kSigma), 1.0}}, sigma_max - lin.x[k][models::kSigma]);
-    le({{DX(i, models::kSigma), -1.0}}, sigma_max + lin.x[k][models::kSigma]);
+    const int sigma = v.state(i, models::kSigma);
+    scp::AddPathLimits(b, v, i, model.Path(lin.x[k]), lin.x[k], lim, slack + i, about);
+    le({{slack + i, -1.0}}, 0.0);
+    le({{sigma, 1.0}}, bank_error_max - off[k][models::kSigma]);
+    le({{sigma, -1.0}}, bank_error_max + off[k][models::kSigma]);
+    le({{sigma, 1.0}}, sigma_max - lin.x[k][models::kSigma]);
+    le({{sigma, -1.0}}, sigma_max + lin.x[k][models::kSigma]);
     // The bank stays on the reference's side of zero (see TrackingSettings);
     // the first node is the measured state and is left free.
     if (settings.keep_reference_bank_sign && i > 0) {
       if (ref.x[k][models::kSigma] >= 0.0) {
-        le({{DX(i, models::kSigma), -1.0}}, lin.x[k][models::kSigma]);
+        le({{sigma, -1.0}}, lin.x[k][models::kSigma]);
       } else {
-        le({{DX(i, models::kSigma), 1.0}}, -lin.x[k][models::kSigma]);
+        le({{sigma, 1.0}}, -lin.x[k][models::kSigma]);
       }
     }
-    le({{DU(i), 1.0}}, rate_max - lin.u[k]);
-    le({{DU(i), -1.0}}, rate_max + lin.u[k]);
+    le({{v.bank_rate(i), 1.0}}, rate_max - lin.u[k]);
+    le({{v.bank_rate(i), -1.0}}, rate_max + lin.u[k]);
   }
-  const int orthant = grow;
-  std::vector<int> socs;
-  auto cone_row = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
-    for (const auto& [col, v] : terms) g.emplace_back(grow, col, -v);
-    h.push_back(rhs);
-    ++grow;
-  };
   Vector7 eps;
   for (int j = 0; j < 7; ++j) {
     eps[j] = j == 0 ? settings.error_tolerance[0] / s.length_m()
@@ -177,10 +168,11 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   // State-error tolerance ||dx_i ./ eps|| <= 1 on the six flight states (not
   // at the fixed first node).
   for (int i = 1; i < nodes; ++i) {
-    cone_row({}, 1.0);
     const auto k = static_cast<std::size_t>(i);
-    for (int j = 0; j < 6; ++j) cone_row({{DX(i, j), 1.0 / eps[j]}}, off[k][j] / eps[j]);
-    socs.push_back(7);
+    std::vector<socp::AffineExpression> cone{socp::AffineExpression(1.0)};
+    for (int j = 0; j < 6; ++j)
+      cone.push_back(entry(off[k][j] / eps[j], {{v.state(i, j), 1.0 / eps[j]}}));
+    b.AddSecondOrderCone(cone);
   }
   // Running costs: c_i >= w dt (Q |dx_i|^2 + R du_i^2), as
   // ||(c_i - 1, 2 sqrt(w dt Q) dx_i, 2 sqrt(w dt R) du_i)|| <= c_i + 1.
@@ -191,38 +183,31 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
     // The bank-rate error is weighted in rad/s (the scaled rate divided by
     // the time unit), the states in the optimizer's dimensionless units.
     const double sr = 2.0 * std::sqrt(w * settings.control_weight) / s.time_s();
-    cone_row({{C(i), 1.0}}, 1.0);
-    cone_row({{C(i), 1.0}}, -1.0);
     const auto k = static_cast<std::size_t>(i);
+    std::vector<socp::AffineExpression> cone{entry(1.0, {{cost + i, 1.0}}),
+                                             entry(-1.0, {{cost + i, 1.0}})};
     for (int j = 0; j < 7; ++j) {
       const double weight = j == models::kSigma ? sb : sq;
-      cone_row({{DX(i, j), weight}}, weight * off[k][j]);
+      cone.push_back(entry(weight * off[k][j], {{v.state(i, j), weight}}));
     }
-    cone_row({{DU(i), sr}}, sr * uoff[k]);
-    socs.push_back(10);
+    cone.push_back(entry(sr * uoff[k], {{v.bank_rate(i), sr}}));
+    b.AddSecondOrderCone(cone);
   }
   // Terminal cost c_T >= P |dx_M|^2.
   {
     const double sp = 2.0 * std::sqrt(settings.terminal_weight);
-    cone_row({{CT, 1.0}}, 1.0);
-    cone_row({{CT, 1.0}}, -1.0);
-    for (int j = 0; j < 7; ++j) cone_row({{DX(m, j), sp}}, sp * off.back()[j]);
-    socs.push_back(9);
+    std::vector<socp::AffineExpression> cone{entry(1.0, {{terminal_cost, 1.0}}),
+                                             entry(-1.0, {{terminal_cost, 1.0}})};
+    for (int j = 0; j < 7; ++j) cone.push_back(entry(sp * off.back()[j], {{v.state(m, j), sp}}));
+    b.AddSecondOrderCone(cone);
   }
-  socp::Problem prob;
-  prob.c = Eigen::VectorXd::Zero(n);
-  for (int i = 0; i < nodes; ++i) prob.c[C(i)] = 1.0;
-  prob.c[CT] = 1.0;
-  for (int i = 0; i < nodes; ++i) prob.c[SL(i)] = settings.path_slack_weight;
-  prob.A.resize(arow, n);
-  prob.A.setFromTriplets(a.begin(), a.end());
-  prob.b = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
-  prob.G.resize(grow, n);
-  prob.G.setFromTriplets(g.begin(), g.end());
-  prob.h = Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
-  prob.cones.nonnegative = orthant;
-  prob.cones.second_order = socs;
-
+  socp::AffineExpression objective;
+  for (int i = 0; i < nodes; ++i) objective.Add(cost + i, 1.0);
+  objective.Add(terminal_cost, 1.0);
+  for (int i = 0; i < nodes; ++i) objective.Add(slack + i, settings.path_slack_weight);
+  b.AddObjective(objective);
+  const socp::Problem prob = b.Build();
+  const int n = b.num_variables();
   TrackingResult out;
   const socp::Result r = socp::Solve(prob, settings.solver);
   if (!settings.export_directory.empty() && r.status != socp::Status::kOptimal) {
@@ -239,8 +224,8 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   out.plan = lin;
   for (int i = 0; i < nodes; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    for (int j = 0; j < 7; ++j) out.plan.x[k][j] += r.x[DX(i, j)];
-    out.plan.u[k] += r.x[DU(i)];
+    for (int j = 0; j < 7; ++j) out.plan.x[k][j] += r.x[v.state(i, j)];
+    out.plan.u[k] += r.x[v.bank_rate(i)];
   }
   return out;
 }

@@ -3,11 +3,12 @@
 // over the remaining horizon that steers the state error about a reference.
 //
 // With the reference (x_r, u_r) on a grid over [t_k, tf] and the error
-// dx = x - x_r, du = u - u_r, the linear time-varying error dynamics
-//   dx' = A(x_r) dx + B du       (A with the rotation terms, B = e7)
-// are discretized by the trapezoidal rule, including the reference's own
-// trapezoidal defect so that the linear model reproduces the nonlinear one
-// along the reference. The QCQP
+// dx = x - x_r, du = u - u_r, the error dynamics are the transcription's
+// interval models (core/scp/transcription.h; with the exact one the bank rate
+// held on each interval, the nonlinear flight and its sensitivities
+// propagated from each node) about the linearization trajectory, including
+// that trajectory's own defects, so that reference + dx is the nominal
+// model's prediction of the flight. The QCQP
 //   minimize   dx_M' P dx_M + sum_i w_i dt (dx_i' Q dx_i + R du_i^2) + W sum_i s_i
 // (Q diagonal: state_weight on the six flight states, bank_state_weight on
 // the bank)
@@ -31,21 +32,18 @@
 namespace corridor::guidance {
 
 struct TrackingSettings {
-  // P. The seed uses 50 I in its own (unstated) units. With the states in the
-  // optimizer's dimensionless units and R on the bank rate in rad/s, 500
-  // reaches the target within about a kilometre under offline tracking of the
-  // Table 6.1 case 1 dispersions (50: 0.8 km as well, but with less margin on
-  // the terminal altitude); see README, "Guidance details".
+  // P, with the states in the optimizer's dimensionless units and R on the
+  // bank rate in rad/s (the seed's 50 I is in its own, unstated units). The
+  // choice of 500 is measured in docs/guidance.md.
   double terminal_weight = 500.0;
   // Q on the six flight states (altitude, longitude, latitude, speed,
   // flight-path and heading angle), all dimensionless.
   double state_weight = 1.0;
   // Q's entry for the bank angle, which is both a state and, through its rate,
   // the control. An error of a few degrees of bank is 1e4 times costlier in
-  // radians than kilometres of position in the dimensionless units; with the
-  // bank weighted like the flight states (Q = I) the law declines to correct
-  // and misses by 13 km under case 1. 0.01 (100 times lighter) lets it steer
-  // while the bank-error bound below still keeps the correction small.
+  // radians than kilometres of position in the dimensionless units, so the
+  // bank is weighted 100 times lighter than the flight states; the
+  // bank-error bound below keeps the correction small (docs/guidance.md).
   double bank_state_weight = 0.01;
   double control_weight = 1.0;  // R = 1
   // The state-error tolerance epsilon of the six flight states, in user units
@@ -64,14 +62,8 @@ struct TrackingSettings {
   // density and aerodynamics, and applies each plan open loop for a whole
   // cycle (80 s by default). The defaults match the Table 6.1 envelope of
   // +-5 % on density, CL and CD: q and n scale with the density (and the
-  // coefficients) directly, the heat rate with its square root. On 100
-  // offline Table 6.1 trials (same draws) a 5 % margin on all three raised
-  // the share that held q from 65 % to 88 % and, of the trials whose
-  // heat-rate limit was attainable at all, the share that held it from 69 %
-  // to 93 %, with the miss distances unchanged; 2.5 % on the heat rate keeps
-  // that and cuts the first cycle's numerical failures (the 5 %-tightened
-  // first heat pulse is out of reach, so its slack is large); see README,
-  // "Guidance details".
+  // coefficients) directly, the heat rate with its square root (halved to
+  // 2.5 %). Measurements: docs/guidance.md.
   struct PathMargin {
     double heat_rate = 0.025;
     double dynamic_pressure = 0.05;
@@ -85,9 +77,13 @@ struct TrackingSettings {
   // flight gets none), and a lift-deficient vehicle then sinks while the law
   // keeps "climbing". With the sign held, full lift up is the extreme the law
   // can command and its prediction keeps the right sign. The bank reversals
-  // stay those of the reference. Table 6.1 case 2 under offline tracking:
-  // 192 km miss without, 51 km with; see README, "Guidance details".
+  // stay those of the reference (measured effect: docs/guidance.md).
   bool keep_reference_bank_sign = true;
+  // The discretization of the error dynamics (see core/scp/transcription.h).
+  // With the exact one the plan's bank is piecewise linear between the
+  // tracking nodes, which is what BankCommandOf hands the plant.
+  // ClosedLoopGuidance sets it to the reference's.
+  scp::Discretization discretization = scp::Discretization::kTrapezoid;
   socp::Settings solver;
   // When set, every tracking problem that does not end "optimal" is written
   // there as CBF (tracking_t<time>.cbf) so that it can be replayed with
@@ -96,9 +92,14 @@ struct TrackingSettings {
   void Validate() const;
 };
 
-// `reference` resampled linearly onto `intervals` equal steps over [t0, tf].
+// `reference` resampled onto `intervals` equal steps over [t0, tf]: the
+// states by linear interpolation, and the bank rates by linear interpolation
+// (trapezoid) or, for an exactly discretized reference (rates held on each
+// interval, the bank piecewise linear), as the average held rate over each new
+// interval, so that the resampled rates carry the bank from node to node as the
+// reference's do (exactly where the grids align).
 scp::NodeTrajectory Resample(const scp::NodeTrajectory& reference, double t0_s, double tf_s,
-                             int intervals);
+                             int intervals, scp::Discretization discretization);
 
 struct TrackingResult {
   socp::Status status = socp::Status::kUnsolved;

@@ -11,6 +11,7 @@
 #include "core/common/error.h"
 #include "core/plant/plant.h"
 #include "core/solver/cbf.h"
+#include "core/solver/problem_builder.h"
 
 namespace corridor::scp {
 
@@ -80,16 +81,10 @@ class Transcription {
     n_ = settings.intervals;
     nodes_ = n_ + 1;
     dt_ = s_.TimeToScaled(problem.final_time_s - problem.initial_time_s) / n_;
-    base_ = 8 * nodes_;
-    extras_ = 0;
-    if (settings.algorithm == Algorithm::kLineSearch) extras_ = nodes_ + 1;
-    if (settings.algorithm == Algorithm::kTrustRegion) extras_ = 8 * nodes_ + 1;
+    discretization_.kind = settings.discretization;
+    discretization_.linearize_rotation = false;
     proximal_ = settings.algorithm == Algorithm::kBasic && settings.proximal_weight > 0.0;
-    // + t_u (the epigraph of ||u||_2), + p_i (proximal epigraphs) when used.
     elastic_ = problem.elastic_weight > 0.0;
-    elastic_base_ = base_ + extras_ + 1 + (proximal_ ? nodes_ : 0);
-    // + e_j (5 terminal elastics) and s_i (path elastics) in elastic mode.
-    num_vars_ = elastic_base_ + (elastic_ ? 5 + nodes_ : 0);
     target_[0] = s_.RadiusFromAltitude(problem.target.altitude_m);
     target_[1] = problem.target.longitude_deg * kDegToRad;
     target_[2] = problem.target.latitude_deg * kDegToRad;
@@ -110,34 +105,42 @@ class Transcription {
   // Whether the last Build() imposed the exact terminal conditions.
   bool terminal_exact() const { return terminal_exact_; }
 
-  int X(int i, int j) const { return 7 * i + j; }
-  int U(int i) const { return 7 * nodes_ + i; }
-  int S(int i) const { return base_ + i; }
-  int TS() const { return base_ + nodes_; }
-  int NU(int i, int j) const { return base_ + 7 * i + j; }
-  int ETA(int i) const { return base_ + 7 * nodes_ + i; }
-  int TETA() const { return base_ + 8 * nodes_; }
-  int TU() const { return base_ + extras_; }
-  int P(int i) const { return base_ + extras_ + 1 + i; }
-  int E(int t) const { return elastic_base_ + t; }
-  int SP(int i) const { return elastic_base_ + 5 + i; }
-
   // The subproblem linearized about `ref`, with trust region `delta`
   // (dimensionless, per state) for the basic and trust-region algorithms.
+  //
+  // Variables, in this order: the node variables (NodeVariables), the
+  // algorithm's extras (line search: s_i and t_s; trust region: nu_i, eta_i
+  // and t_eta), t_u (the epigraph of ||u||_2), the proximal epigraphs p_i
+  // (basic algorithm with a proximal weight) and, in elastic mode, e_t (5
+  // terminal elastics) and the path elastics.
   socp::Problem Build(const Iterate& ref, const Vector7& delta) {
     const models::EnvironmentDispersion nominal;
-    std::vector<Eigen::Triplet<double, int>> a, g;
-    std::vector<double> b, h;
-    a.reserve(static_cast<std::size_t>(nodes_ * 120));
-    g.reserve(static_cast<std::size_t>(nodes_ * 60));
-    int arow = 0;
-    auto eq = [&](int col, double v) { a.emplace_back(arow, col, v); };
-    // Initial state (7) and terminal conditions (5).
-    for (int j = 0; j < 7; ++j) {
-      eq(X(0, j), 1.0);
-      b.push_back(problem_.initial_state[j]);
-      ++arow;
+    socp::ProblemBuilder b;
+    vars_.emplace(b, nodes_);
+    const NodeVariables& v = *vars_;
+    const bool line_search = settings_.algorithm == Algorithm::kLineSearch;
+    const bool trust_region = settings_.algorithm == Algorithm::kTrustRegion;
+    if (line_search) {
+      slack_ = b.AddVariables(nodes_);
+      slack_norm_ = b.AddVariables(1);
     }
+    if (trust_region) {
+      virtual_.emplace(b, nodes_);
+      eta_ = b.AddVariables(nodes_);
+      eta_norm_ = b.AddVariables(1);
+    }
+    rate_norm_ = b.AddVariables(1);
+    if (proximal_) proximal_first_ = b.AddVariables(nodes_);
+    if (elastic_) {
+      terminal_elastic_ = b.AddVariables(5);
+      path_elastic_ = b.AddVariables(nodes_);
+    }
+    auto var = [](int index, double coefficient) {
+      return socp::AffineExpression::Variable(index, coefficient);
+    };
+    // Initial state (7) and terminal conditions (5).
+    for (int j = 0; j < 7; ++j)
+      b.AddEquality(var(v.state(0, j), 1.0) - socp::AffineExpression(problem_.initial_state[j]));
     // While the reference is farther from a terminal condition than its reach
     // (0.3 of the trust region, times the reach scale), the condition is moved
     // to the edge of that reach (terminal continuation), so the subproblem
@@ -145,59 +148,26 @@ class Transcription {
     terminal_exact_ = true;
     for (int t = 0; t < 5; ++t) {
       const int j = kTerminalStates[t];
-      const double reach = 0.3 * terminal_reach_scale_ *
-                           (settings_.algorithm == Algorithm::kLineSearch ? reach_[j] : delta[j]);
+      const double reach = 0.3 * terminal_reach_scale_ * (line_search ? reach_[j] : delta[j]);
       const double from = ref.x.back()[j];
       const double goal = std::clamp(target_[t], from - reach, from + reach);
       if (goal != target_[t]) terminal_exact_ = false;
       terminal_goal_[t] = goal;
       if (elastic_) continue;  // |x_N,j - goal| <= e_t below, with the orthant rows
-      eq(X(n_, j), 1.0);
-      b.push_back(goal);
-      ++arow;
+      b.AddEquality(var(v.state(n_, j), 1.0) - socp::AffineExpression(goal));
     }
-    // Linearization data at every node.
-    jac_.resize(static_cast<std::size_t>(nodes_));
-    rhs_.resize(static_cast<std::size_t>(nodes_));
+    // The dynamics (5.49 or the exact discretization), relaxed by the
+    // virtual controls (5.78) for the trust-region algorithm.
+    AddDynamics(b, v, Discretize(model_, ref.x, ref.u, dt_, discretization_), discretization_.kind,
+                dt_, {}, trust_region ? &*virtual_ : nullptr);
     path_.resize(static_cast<std::size_t>(nodes_));
-    for (int i = 0; i < nodes_; ++i) {
-      const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
-      jac_[static_cast<std::size_t>(i)] = model_.Jacobian(xk, false);
-      // f(x^k) - A x^k + f_Omega(x^k): the affine part of the linearization.
-      rhs_[static_cast<std::size_t>(i)] =
-          model_.Drift(xk) - jac_[static_cast<std::size_t>(i)] * xk + model_.RotationTerms(xk);
-      path_[static_cast<std::size_t>(i)] = model_.Path(xk, nominal);
-    }
-    // Trapezoidal dynamics (5.49), optionally with virtual controls (5.78).
-    const bool virtual_control = settings_.algorithm == Algorithm::kTrustRegion;
-    for (int i = 0; i < n_; ++i) {
-      const Matrix7& a0 = jac_[static_cast<std::size_t>(i)];
-      const Matrix7& a1 = jac_[static_cast<std::size_t>(i + 1)];
-      const Vector7 c =
-          0.5 * dt_ * (rhs_[static_cast<std::size_t>(i)] + rhs_[static_cast<std::size_t>(i + 1)]);
-      for (int j = 0; j < 7; ++j) {
-        for (int l = 0; l < 7; ++l) {
-          eq(X(i, l), -(j == l ? 1.0 : 0.0) - 0.5 * dt_ * a0(j, l));
-          eq(X(i + 1, l), (j == l ? 1.0 : 0.0) - 0.5 * dt_ * a1(j, l));
-        }
-        if (j == models::kSigma) {
-          eq(U(i), -0.5 * dt_);
-          eq(U(i + 1), -0.5 * dt_);
-        }
-        if (virtual_control) {
-          eq(NU(i, j), -0.5 * dt_);
-          eq(NU(i + 1, j), -0.5 * dt_);
-        }
-        b.push_back(c[j]);
-        ++arow;
-      }
-    }
-    // Orthant rows: G y <= h.
-    int grow = 0;
+    for (int i = 0; i < nodes_; ++i)
+      path_[static_cast<std::size_t>(i)] = model_.Path(ref.x[static_cast<std::size_t>(i)], nominal);
+    // Orthant rows: sum(terms) <= rhs.
     auto le = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
-      for (const auto& [col, v] : terms) g.emplace_back(grow, col, v);
-      h.push_back(rhs);
-      ++grow;
+      socp::AffineExpression e(-rhs);
+      for (const auto& [col, c] : terms) e.Add(col, c);
+      b.AddInequality(e);
     };
     const double sigma_max = problem_.limits.bank_max_deg * kDegToRad;
     const double rate_max = problem_.limits.bank_rate_max_deg_s * kDegToRad * s_.time_s();
@@ -207,37 +177,28 @@ class Transcription {
     const double v_max = s_.SpeedToScaled(settings_.speed_max_m_s);
     const double g_min = settings_.flight_path_min_deg * kDegToRad;
     const double g_max = settings_.flight_path_max_deg * kDegToRad;
-    const bool box_trust = settings_.algorithm != Algorithm::kLineSearch;
+    const bool box_trust = !line_search;
     for (int i = 0; i < nodes_; ++i) {
       const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
-      const models::PathValues& p = path_[static_cast<std::size_t>(i)];
       // Linearized path constraints (5.45), normalized by their limits.
-      const double values[3] = {p.heat_rate_W_m2, p.dynamic_pressure_Pa, p.normal_load_g};
-      const Vector7* grads[3] = {&p.heat_rate_gradient, &p.dynamic_pressure_gradient,
-                                 &p.normal_load_gradient};
-      for (int c = 0; c < 3; ++c) {
-        const double gr = (*grads[c])[models::kR] / limits_[c];
-        const double gv = (*grads[c])[models::kV] / limits_[c];
-        le({{X(i, models::kR), gr}, {X(i, models::kV), gv}},
-           1.0 - values[c] / limits_[c] + gr * xk[models::kR] + gv * xk[models::kV]);
-        if (elastic_) g.emplace_back(grow - 1, SP(i), -1.0);  // ... <= 1 + s_i
-      }
-      if (elastic_) le({{SP(i), -1.0}}, 0.0);
-      le({{X(i, models::kSigma), 1.0}}, sigma_max);
-      le({{X(i, models::kSigma), -1.0}}, sigma_max);
-      le({{U(i), 1.0}}, rate_max);
-      le({{U(i), -1.0}}, rate_max);
+      AddPathLimits(b, v, i, path_[static_cast<std::size_t>(i)], xk, limits_,
+                    elastic_ ? path_elastic_ + i : -1);
+      if (elastic_) le({{path_elastic_ + i, -1.0}}, 0.0);
+      le({{v.state(i, models::kSigma), 1.0}}, sigma_max);
+      le({{v.state(i, models::kSigma), -1.0}}, sigma_max);
+      le({{v.bank_rate(i), 1.0}}, rate_max);
+      le({{v.bank_rate(i), -1.0}}, rate_max);
       // State bounds (5.43).
-      le({{X(i, models::kR), 1.0}}, r_max);
-      le({{X(i, models::kR), -1.0}}, -r_min);
-      le({{X(i, models::kV), 1.0}}, v_max);
-      le({{X(i, models::kV), -1.0}}, -v_min);
-      le({{X(i, models::kGamma), 1.0}}, g_max);
-      le({{X(i, models::kGamma), -1.0}}, -g_min);
+      le({{v.state(i, models::kR), 1.0}}, r_max);
+      le({{v.state(i, models::kR), -1.0}}, -r_min);
+      le({{v.state(i, models::kV), 1.0}}, v_max);
+      le({{v.state(i, models::kV), -1.0}}, -v_min);
+      le({{v.state(i, models::kGamma), 1.0}}, g_max);
+      le({{v.state(i, models::kGamma), -1.0}}, -g_min);
       if (box_trust) {  // (5.46) componentwise
         for (int j = 0; j < 7; ++j) {
-          le({{X(i, j), 1.0}}, xk[j] + delta[j]);
-          le({{X(i, j), -1.0}}, -xk[j] + delta[j]);
+          le({{v.state(i, j), 1.0}}, xk[j] + delta[j]);
+          le({{v.state(i, j), -1.0}}, -xk[j] + delta[j]);
         }
       }
     }
@@ -245,76 +206,77 @@ class Transcription {
       const double accel =
           *problem_.limits.bank_acceleration_max_deg_s2 * kDegToRad * s_.time_s() * s_.time_s();
       for (int i = 0; i < n_; ++i) {
-        le({{U(i + 1), 1.0}, {U(i), -1.0}}, accel * dt_);
-        le({{U(i + 1), -1.0}, {U(i), 1.0}}, accel * dt_);
+        le({{v.bank_rate(i + 1), 1.0}, {v.bank_rate(i), -1.0}}, accel * dt_);
+        le({{v.bank_rate(i + 1), -1.0}, {v.bank_rate(i), 1.0}}, accel * dt_);
       }
     }
     if (elastic_) {
       // e_t in units of the convergence tolerance: |x_N,j - goal| <= tol_j e_t.
       for (int t = 0; t < 5; ++t) {
         const int j = kTerminalStates[t];
-        le({{X(n_, j), 1.0}, {E(t), -tolerance_[j]}}, terminal_goal_[t]);
-        le({{X(n_, j), -1.0}, {E(t), -tolerance_[j]}}, -terminal_goal_[t]);
+        le({{v.state(n_, j), 1.0}, {terminal_elastic_ + t, -tolerance_[j]}}, terminal_goal_[t]);
+        le({{v.state(n_, j), -1.0}, {terminal_elastic_ + t, -tolerance_[j]}}, -terminal_goal_[t]);
       }
     }
-    const int orthant = grow;
-    std::vector<int> socs;
-    // Second-order cones: v = h - G y in Q.
-    auto cone_row = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
-      for (const auto& [col, v] : terms) g.emplace_back(grow, col, -v);
-      h.push_back(rhs);
-      ++grow;
+    // Second-order cones, entry by entry: constant + sum(terms).
+    auto entry = [](double constant, std::initializer_list<std::pair<int, double>> terms) {
+      socp::AffineExpression e(constant);
+      for (const auto& [col, c] : terms) e.Add(col, c);
+      return e;
     };
-    if (settings_.algorithm == Algorithm::kLineSearch) {
+    if (line_search) {
       // ||x_i - x_i^k||^2 <= s_i  as  ||(s_i - 1, 2(x_i - x_i^k))|| <= s_i + 1.
       for (int i = 0; i < nodes_; ++i) {
         const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
-        cone_row({{S(i), 1.0}}, 1.0);
-        cone_row({{S(i), 1.0}}, -1.0);
-        for (int j = 0; j < 7; ++j) cone_row({{X(i, j), 2.0}}, -2.0 * xk[j]);
-        socs.push_back(9);
+        std::vector<socp::AffineExpression> cone{entry(1.0, {{slack_ + i, 1.0}}),
+                                                 entry(-1.0, {{slack_ + i, 1.0}})};
+        for (int j = 0; j < 7; ++j) cone.push_back(entry(-2.0 * xk[j], {{v.state(i, j), 2.0}}));
+        b.AddSecondOrderCone(cone);
       }
-      cone_row({{TS(), 1.0}}, 0.0);  // ||s||_2 <= t_s
-      for (int i = 0; i < nodes_; ++i) cone_row({{S(i), 1.0}}, 0.0);
-      socs.push_back(nodes_ + 1);
+      std::vector<socp::AffineExpression> cone{entry(0.0, {{slack_norm_, 1.0}})};  // ||s|| <= t_s
+      for (int i = 0; i < nodes_; ++i) cone.push_back(entry(0.0, {{slack_ + i, 1.0}}));
+      b.AddSecondOrderCone(cone);
     }
-    if (settings_.algorithm == Algorithm::kTrustRegion) {
+    if (trust_region) {
       for (int i = 0; i < nodes_; ++i) {  // ||nu_i|| <= eta_i
-        cone_row({{ETA(i), 1.0}}, 0.0);
-        for (int j = 0; j < 7; ++j) cone_row({{NU(i, j), 1.0}}, 0.0);
-        socs.push_back(8);
+        std::vector<socp::AffineExpression> cone{entry(0.0, {{eta_ + i, 1.0}})};
+        for (int j = 0; j < 7; ++j) cone.push_back(entry(0.0, {{virtual_->control(i, j), 1.0}}));
+        b.AddSecondOrderCone(cone);
       }
-      cone_row({{TETA(), 1.0}}, 0.0);  // ||eta||_2 <= t_eta
-      for (int i = 0; i < nodes_; ++i) cone_row({{ETA(i), 1.0}}, 0.0);
-      socs.push_back(nodes_ + 1);
+      std::vector<socp::AffineExpression> cone{entry(0.0, {{eta_norm_, 1.0}})};  // ||eta|| <= t_eta
+      for (int i = 0; i < nodes_; ++i) cone.push_back(entry(0.0, {{eta_ + i, 1.0}}));
+      b.AddSecondOrderCone(cone);
     }
     if (proximal_) {
       // ||(x_i - x_i^k) ./ delta||^2 <= p_i as ||(p_i - 1, 2 (x_i - x_i^k) ./ delta)|| <= p_i + 1.
       for (int i = 0; i < nodes_; ++i) {
         const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
-        cone_row({{P(i), 1.0}}, 1.0);
-        cone_row({{P(i), 1.0}}, -1.0);
-        for (int j = 0; j < 7; ++j) cone_row({{X(i, j), 2.0 / delta[j]}}, -2.0 * xk[j] / delta[j]);
-        socs.push_back(9);
+        std::vector<socp::AffineExpression> cone{entry(1.0, {{proximal_first_ + i, 1.0}}),
+                                                 entry(-1.0, {{proximal_first_ + i, 1.0}})};
+        for (int j = 0; j < 7; ++j)
+          cone.push_back(entry(-2.0 * xk[j] / delta[j], {{v.state(i, j), 2.0 / delta[j]}}));
+        b.AddSecondOrderCone(cone);
       }
     }
-    // ||u||_2 <= t_u (always present so the sparsity pattern is fixed).
-    cone_row({{TU(), 1.0}}, 0.0);
-    for (int i = 0; i < nodes_; ++i) cone_row({{U(i), 1.0}}, 0.0);
-    socs.push_back(nodes_ + 1);
-    socp::Problem prob;
-    prob.c = Eigen::VectorXd::Zero(num_vars_);
-    prob.c[TU()] = settings_.control_regularization;
-    if (proximal_) {
-      for (int i = 0; i < nodes_; ++i) prob.c[P(i)] = proximal_weight_;
+    {
+      // ||u||_2 <= t_u (always present so the sparsity pattern is fixed).
+      std::vector<socp::AffineExpression> cone{entry(0.0, {{rate_norm_, 1.0}})};
+      for (int i = 0; i < nodes_; ++i) cone.push_back(entry(0.0, {{v.bank_rate(i), 1.0}}));
+      b.AddSecondOrderCone(cone);
     }
-    prob.objective_constant = 0.0;
+    // The objective; every coefficient is listed every time (pattern and
+    // vector sizes fixed).
+    socp::AffineExpression objective;
+    objective.Add(rate_norm_, settings_.control_regularization);
+    if (proximal_) {
+      for (int i = 0; i < nodes_; ++i) objective.Add(proximal_first_ + i, proximal_weight_);
+    }
     switch (settings_.objective) {
       case Objective::kMinFinalSpeed:
-        prob.c[X(n_, models::kV)] = 1.0;
+        objective.Add(v.state(n_, models::kV), 1.0);
         break;
       case Objective::kMaxFinalSpeed:
-        prob.c[X(n_, models::kV)] = -1.0;
+        objective.Add(v.state(n_, models::kV), -1.0);
         break;
       case Objective::kMinHeatLoad: {
         // Trapezoid of the linearized heat rate (kW/m^2) over dimensionless time.
@@ -322,53 +284,43 @@ class Transcription {
           const double w = (i == 0 || i == n_ ? 0.5 : 1.0) * dt_ * kHeatObjectiveScale / 1e3;
           const models::PathValues& p = path_[static_cast<std::size_t>(i)];
           const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
-          prob.c[X(i, models::kR)] += w * p.heat_rate_gradient[models::kR];
-          prob.c[X(i, models::kV)] += w * p.heat_rate_gradient[models::kV];
-          prob.objective_constant +=
-              w * (p.heat_rate_W_m2 - p.heat_rate_gradient[models::kR] * xk[models::kR] -
-                   p.heat_rate_gradient[models::kV] * xk[models::kV]);
+          objective.Add(v.state(i, models::kR), w * p.heat_rate_gradient[models::kR]);
+          objective.Add(v.state(i, models::kV), w * p.heat_rate_gradient[models::kV]);
+          objective += w * (p.heat_rate_W_m2 - p.heat_rate_gradient[models::kR] * xk[models::kR] -
+                            p.heat_rate_gradient[models::kV] * xk[models::kV]);
         }
         break;
       }
     }
     if (elastic_) {
-      for (int t = 0; t < 5; ++t) prob.c[E(t)] = problem_.elastic_weight;
-      for (int i = 0; i < nodes_; ++i) prob.c[SP(i)] = 1e3 * problem_.elastic_weight;
+      for (int t = 0; t < 5; ++t) objective.Add(terminal_elastic_ + t, problem_.elastic_weight);
+      for (int i = 0; i < nodes_; ++i)
+        objective.Add(path_elastic_ + i, 1e3 * problem_.elastic_weight);
     }
-    if (settings_.algorithm == Algorithm::kLineSearch) prob.c[TS()] = settings_.slack_weight;
-    if (settings_.algorithm == Algorithm::kTrustRegion)
-      prob.c[TETA()] = settings_.virtual_control_weight;
-    prob.A.resize(arow, num_vars_);
-    prob.A.setFromTriplets(a.begin(), a.end());
-    prob.b = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
-    prob.G.resize(grow, num_vars_);
-    prob.G.setFromTriplets(g.begin(), g.end());
-    prob.h = Eigen::Map<const Eigen::VectorXd>(h.data(), static_cast<Eigen::Index>(h.size()));
-    prob.cones.nonnegative = orthant;
-    prob.cones.second_order = socs;
-    prob.A.makeCompressed();
-    prob.G.makeCompressed();
-    return prob;
+    if (line_search) objective.Add(slack_norm_, settings_.slack_weight);
+    if (trust_region) objective.Add(eta_norm_, settings_.virtual_control_weight);
+    b.AddObjective(objective);
+    return b.Build();
   }
-
   Iterate Extract(const Eigen::VectorXd& y) const {
     Iterate it;
     it.x.resize(static_cast<std::size_t>(nodes_));
     it.u.resize(static_cast<std::size_t>(nodes_));
     for (int i = 0; i < nodes_; ++i) {
-      for (int j = 0; j < 7; ++j) it.x[static_cast<std::size_t>(i)][j] = y[X(i, j)];
-      it.u[static_cast<std::size_t>(i)] = y[U(i)];
+      for (int j = 0; j < 7; ++j) it.x[static_cast<std::size_t>(i)][j] = y[vars_->state(i, j)];
+      it.u[static_cast<std::size_t>(i)] = y[vars_->bank_rate(i)];
     }
     if (settings_.algorithm == Algorithm::kLineSearch) {
       it.slack.resize(static_cast<std::size_t>(nodes_));
-      for (int i = 0; i < nodes_; ++i) it.slack[static_cast<std::size_t>(i)] = y[S(i)];
+      for (int i = 0; i < nodes_; ++i) it.slack[static_cast<std::size_t>(i)] = y[slack_ + i];
     }
     if (settings_.algorithm == Algorithm::kTrustRegion) {
       it.nu.resize(static_cast<std::size_t>(nodes_));
       it.eta.resize(static_cast<std::size_t>(nodes_));
       for (int i = 0; i < nodes_; ++i) {
-        for (int j = 0; j < 7; ++j) it.nu[static_cast<std::size_t>(i)][j] = y[NU(i, j)];
-        it.eta[static_cast<std::size_t>(i)] = y[ETA(i)];
+        for (int j = 0; j < 7; ++j)
+          it.nu[static_cast<std::size_t>(i)][j] = y[virtual_->control(i, j)];
+        it.eta[static_cast<std::size_t>(i)] = y[eta_ + i];
       }
     }
     return it;
@@ -405,16 +357,14 @@ class Transcription {
 
   // The trust-region algorithm's model merit of a subproblem solution: the
   // objective plus mu_1 times the l1 norm of the dynamics defects that the
-  // linear model attributes to the virtual controls, dt/2 (nu_i + nu_i+1);
+  // linear model attributes to the virtual controls (VirtualControlInjection);
   // the linearized path constraints hold at the solution. At the reference
   // itself (a vanishing step) it equals Merit(reference), so predicted and
   // actual decreases agree to first order.
   double ModelMerit(const Iterate& z) const {
     double defects = 0.0;
-    for (int i = 0; i < n_; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      defects += (0.5 * dt_ * (z.nu[k] + z.nu[k + 1])).lpNorm<1>();
-    }
+    for (int i = 0; i < n_; ++i)
+      defects += VirtualControlInjection(discretization_.kind, z.nu, i, dt_).lpNorm<1>();
     return Objective(z) + settings_.merit_dynamics_weight * (defects + TerminalError(z));
   }
 
@@ -430,15 +380,7 @@ class Transcription {
   // Sum over intervals of ||h_i||_1 (5.72) and the largest |h_i| component.
   std::pair<double, double> Defects(const Iterate& z) const {
     double sum = 0.0, worst = 0.0;
-    std::vector<Vector7> f(static_cast<std::size_t>(nodes_));
-    for (int i = 0; i < nodes_; ++i) {
-      const Vector7& x = z.x[static_cast<std::size_t>(i)];
-      f[static_cast<std::size_t>(i)] = model_.Drift(x) + model_.RotationTerms(x);
-      f[static_cast<std::size_t>(i)][models::kSigma] += z.u[static_cast<std::size_t>(i)];
-    }
-    for (int i = 0; i < n_; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const Vector7 hvec = z.x[k + 1] - z.x[k] - 0.5 * dt_ * (f[k] + f[k + 1]);
+    for (const Vector7& hvec : scp::Defects(model_, z.x, z.u, dt_, discretization_)) {
       sum += hvec.lpNorm<1>();
       worst = std::max(worst, hvec.lpNorm<Eigen::Infinity>());
     }
@@ -484,17 +426,20 @@ class Transcription {
   const ScpProblem& problem_;
   const ScpSettings& settings_;
   const models::Scaling& s_;
-  int n_ = 0, nodes_ = 0, base_ = 0, extras_ = 0, num_vars_ = 0;
+  int n_ = 0, nodes_ = 0;
   double dt_ = 0.0;
+  DiscretizationOptions discretization_;
   double target_[5] = {};
   double limits_[3] = {};
-  std::vector<Matrix7> jac_;
-  std::vector<Vector7> rhs_;
   std::vector<models::PathValues> path_;
+  // The variable layout of the last Build().
+  std::optional<NodeVariables> vars_;
+  std::optional<VirtualControls> virtual_;
+  int slack_ = -1, slack_norm_ = -1, eta_ = -1, eta_norm_ = -1, rate_norm_ = -1;
+  int proximal_first_ = -1, terminal_elastic_ = -1, path_elastic_ = -1;
   Vector7 reach_;
   Vector7 tolerance_;  // the convergence tolerance, dimensionless
   bool elastic_ = false;
-  int elastic_base_ = 0;
   double terminal_goal_[5] = {};
   bool terminal_exact_ = true;
   bool proximal_ = false;
@@ -598,7 +543,8 @@ void ScpSettings::Validate() const {
   if (!(slack_weight > 0.0)) fail("slack_weight must be positive");
   if (!(control_regularization >= 0.0)) fail("control_regularization must be >= 0");
   if (!(proximal_weight >= 0.0)) fail("proximal_weight must be >= 0");
-  if (!(proximal_decay > 0.0 && proximal_decay <= 1.0)) fail("proximal_decay must be in (0, 1]");
+  if (!(proximal_decay >= kProximalDecayMin && proximal_decay <= 1.0))
+    fail(fmt::format("proximal_decay must be in [{:g}, 1]", kProximalDecayMin));
   if (!(merit_dynamics_weight > 0.0) || !(merit_path_weight > 0.0))
     fail("merit weights must be positive");
   if (!(goldstein_parameter > 0.0 && goldstein_parameter < 0.5))
@@ -623,6 +569,7 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
   node.ExpectOnly({"objective",
                    "algorithm",
                    "nodes",
+                   "discretization",
                    "max_iterations",
                    "trust_region",
                    "initial_trust_region",
@@ -650,6 +597,10 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
     s.algorithm = ParseAlgorithm(node.GetString("algorithm"), node.source(), "optimizer.algorithm");
   }
   s.intervals = static_cast<int>(node.GetIntIn("nodes", 4, 5000, s.intervals));
+  if (node.Has("discretization")) {
+    s.discretization = ParseDiscretization(node.GetString("discretization"), node.source(),
+                                           "optimizer.discretization");
+  }
   s.max_iterations = static_cast<int>(node.GetIntIn("max_iterations", 1, 1000, s.max_iterations));
   auto read7 = [&](const char* key, StateVectorSi& out) {
     if (!node.Has(key)) return;
@@ -671,7 +622,7 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
   s.control_regularization =
       node.GetDoubleIn("control_regularization", 0.0, 1e6, s.control_regularization);
   s.proximal_weight = node.GetDoubleIn("proximal_weight", 0.0, 1e6, s.proximal_weight);
-  s.proximal_decay = node.GetDoubleIn("proximal_decay", 1e-3, 1.0, s.proximal_decay);
+  s.proximal_decay = node.GetDoubleIn("proximal_decay", kProximalDecayMin, 1.0, s.proximal_decay);
   if (node.Has("step_acceleration")) s.step_acceleration = node.GetBool("step_acceleration");
   s.merit_dynamics_weight =
       node.GetDoubleIn("merit_dynamics_weight", 1e-12, 1e12, s.merit_dynamics_weight);
@@ -854,7 +805,6 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
   ScpResult result;
   std::unique_ptr<socp::Solver> solver;
   double merit_ref = tr.Merit(ref);
-  Iterate last = ref;
 
   for (int k = 1; k <= settings.max_iterations; ++k) {
     // Solve the subproblem. If it is infeasible, retry this iteration: first
@@ -988,7 +938,6 @@ ScpResult Optimize(const models::EntryModel& model, const ScpProblem& problem,
     result.iterations = k;
     ref = accepted;
     merit_ref = rec.merit;
-    last = z;
     if (small) {
       result.status = ScpStatus::kConverged;
       ref = z;

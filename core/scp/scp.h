@@ -1,8 +1,9 @@
 #pragma once
 // Entry trajectory optimization by sequential convex programming (Wang 2018,
-// chapter 5): a trapezoidal transcription of the 7-state bank-rate model,
-// linearized about the previous iterate, solved as a sequence of SOCPs by
-// one of three algorithms:
+// chapter 5): the 7-state bank-rate model transcribed by core/scp/transcription.h
+// (the trapezoid by default, the exact discretization on request), linearized
+// about the previous iterate, solved as a sequence of SOCPs by one of three
+// algorithms:
 //
 //   basic         Algorithm 5.1: fixed componentwise trust region (5.46).
 //   line-search   Algorithm 5.2: quadratic trust region with slack s
@@ -14,8 +15,9 @@
 //
 // Time grid: N equal intervals (N + 1 nodes) over [t0, tf]. Decision vector
 // y = (x_0..x_N, u_0..u_N, extras), x_i the dimensionless 7-state and u_i the
-// dimensionless bank rate. The planet-rotation terms are evaluated on the
-// previous iterate (not linearized), as in the seed.
+// dimensionless bank rate. With the trapezoid the planet-rotation terms are
+// evaluated on the previous iterate (not linearized), as in the seed; the
+// exact discretization differentiates the full dynamics.
 //
 // Conventions the seed leaves open, chosen here and documented in the README:
 //   * path constraints enter the merit function normalized by their limits
@@ -35,6 +37,7 @@
 #include "core/models/entry_dynamics.h"
 #include "core/plant/bank_command.h"
 #include "core/plant/plant.h"
+#include "core/scp/transcription.h"
 #include "core/solver/socp.h"
 
 namespace corridor::scp {
@@ -54,10 +57,18 @@ Algorithm ParseAlgorithm(const std::string& name, const std::string& source,
 // Per-state vectors in user units: m, deg, deg, m/s, deg, deg, deg.
 using StateVectorSi = std::array<double, 7>;
 
+// The smallest valid ScpSettings::proximal_decay (the largest is 1).
+inline constexpr double kProximalDecayMin = 1e-3;
+
 struct ScpSettings {
   Objective objective = Objective::kMinFinalSpeed;
   Algorithm algorithm = Algorithm::kBasic;
   int intervals = 200;  // N
+  // The discretization of the dynamics (see core/scp/transcription.h). The
+  // trapezoid stays the default until closed-loop guidance is re-tuned about
+  // exact references: the exact optimum flies what it plans, but offline
+  // tracking of it under Table 6.1 case 1 misses by 6.2 km (docs/scp.md).
+  Discretization discretization = Discretization::kTrapezoid;
   int max_iterations = 30;
   // Algorithm 5.1's fixed trust region.
   StateVectorSi trust_region = {10e3, 20.0, 20.0, 500.0, 20.0, 20.0, 20.0};
@@ -88,6 +99,7 @@ struct ScpSettings {
   // halved after every iteration whose largest change (in units of the
   // tolerance) fell below proximal_decay times the previous one, and doubled
   // otherwise, within [proximal_weight / 64, 64 proximal_weight].
+  // Range: [kProximalDecayMin, 1].
   double proximal_decay = 0.6;
   // Step acceleration of the basic algorithm (once the exact terminal
   // conditions apply). With c the cosine between the last two full steps
@@ -223,8 +235,9 @@ NodeTrajectory FlyOnGrid(const models::EntryModel& model, const ScpProblem& prob
                          const plant::BankCommand& command,
                          plant::FlightSummary* summary = nullptr);
 
-// Propagates the nominal dynamics from the initial state with a constant bank
-// (see ScpSettings::initial_guess_bank_deg) and samples it on the grid: the
+// Propagates the nominal dynamics from the initial state under a bank command
+// running linearly from a start to an end bank (see
+// ScpSettings::initial_guess_bank_deg) and samples it on the grid: the
 // initial guess of every algorithm.
 NodeTrajectory InitialGuess(const models::EntryModel& model, const ScpProblem& problem,
                             const ScpSettings& settings);

@@ -17,10 +17,21 @@ plant::Trajectory ToTrajectory(const models::EntryModel& model, const NodeTrajec
   return t;
 }
 
-plant::BankCommand BankCommandOf(const NodeTrajectory& nodes, const models::Scaling& /*scaling*/) {
+plant::BankCommand BankCommandOf(const NodeTrajectory& nodes) {
   std::vector<double> bank(nodes.size());
   for (std::size_t i = 0; i < nodes.size(); ++i) bank[i] = nodes.x[i][models::kSigma] * kRadToDeg;
   return plant::BankCommand(nodes.time_s, bank);
+}
+
+PathExcess LargestExcess(const plant::Trajectory& t, const mission::Limits& limits) {
+  PathExcess e;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    e.heat_rate = std::max(e.heat_rate, t.heat_rate_W_m2[i] / limits.heat_rate_W_m2 - 1.0);
+    e.dynamic_pressure =
+        std::max(e.dynamic_pressure, t.dynamic_pressure_Pa[i] / limits.dynamic_pressure_Pa - 1.0);
+    e.normal_load = std::max(e.normal_load, t.normal_load_g[i] / limits.normal_load_g - 1.0);
+  }
+  return e;
 }
 
 namespace {
@@ -55,9 +66,11 @@ Verification Verify(const mission::Mission& mission, const models::EntryModel& m
   plant::FlightState start = mission.entry;
   start.bank_deg = result.trajectory.x.front()[models::kSigma] * kRadToDeg;
   const plant::FlightSummary flown =
-      plant::Fly(model, {}, mission.plant, start, BankCommandOf(result.trajectory, model.scaling()),
+      plant::Fly(model, {}, mission.plant, start, BankCommandOf(result.trajectory),
                  mission.flight_time_s, &v.propagated_trajectory);
   v.propagated = mission::Evaluate(mission, flown);
+  v.node_excess = LargestExcess(ToTrajectory(model, result.trajectory), mission.limits);
+  v.flown_excess = LargestExcess(v.propagated_trajectory, mission.limits);
   return v;
 }
 

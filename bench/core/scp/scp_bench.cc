@@ -1,5 +1,6 @@
 // Benchmark of core/scp/scp.cc: wall time per optimization and per SOCP for
-// each row of the published results table (Wang 2018, chapter 5), at N = 200.
+// each row of the published results table (Wang 2018, chapter 5), at N = 200,
+// with the exact discretization (the default) and the trapezoid in the same run.
 #include <benchmark/benchmark.h>
 
 #include "core/scp/scp.h"
@@ -7,7 +8,8 @@
 namespace corridor::scp {
 namespace {
 
-void BM_Optimize(benchmark::State& state, Objective objective, Algorithm algorithm) {
+void BM_Optimize(benchmark::State& state, Objective objective, Algorithm algorithm,
+                 Discretization discretization) {
   const mission::Mission m =
       mission::LoadMission(std::string(CORRIDOR_SOURCE_DIR) + "/configs/missions/rlv-entry.yaml");
   const models::EntryModel model(m.model);
@@ -15,6 +17,7 @@ void BM_Optimize(benchmark::State& state, Objective objective, Algorithm algorit
   ScpSettings settings;
   settings.objective = objective;
   settings.algorithm = algorithm;
+  settings.discretization = discretization;
   ScpResult r;
   for (auto _ : state) {
     r = Optimize(model, problem, settings);
@@ -25,19 +28,38 @@ void BM_Optimize(benchmark::State& state, Objective objective, Algorithm algorit
   state.counters["s_per_socp"] = r.solver_time_s / std::max(1, r.socp_solves);
   state.counters["objective"] = r.objective_value;
   state.counters["converged"] = r.converged() ? 1 : 0;
+  state.counters["defect_max"] = r.history.empty() ? -1.0 : r.history.back().defect_norm;
 }
-BENCHMARK_CAPTURE(BM_Optimize, min_final_speed_basic, Objective::kMinFinalSpeed, Algorithm::kBasic)
+BENCHMARK_CAPTURE(BM_Optimize, min_final_speed_basic_exact, Objective::kMinFinalSpeed,
+                  Algorithm::kBasic, Discretization::kExact)
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
-BENCHMARK_CAPTURE(BM_Optimize, min_heat_load_basic, Objective::kMinHeatLoad, Algorithm::kBasic)
+BENCHMARK_CAPTURE(BM_Optimize, min_final_speed_basic_trapezoid, Objective::kMinFinalSpeed,
+                  Algorithm::kBasic, Discretization::kTrapezoid)
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
-BENCHMARK_CAPTURE(BM_Optimize, max_final_speed_line_search, Objective::kMaxFinalSpeed,
-                  Algorithm::kLineSearch)
+BENCHMARK_CAPTURE(BM_Optimize, min_heat_load_basic_exact, Objective::kMinHeatLoad,
+                  Algorithm::kBasic, Discretization::kExact)
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
-BENCHMARK_CAPTURE(BM_Optimize, max_final_speed_trust_region, Objective::kMaxFinalSpeed,
-                  Algorithm::kTrustRegion)
+BENCHMARK_CAPTURE(BM_Optimize, min_heat_load_basic_trapezoid, Objective::kMinHeatLoad,
+                  Algorithm::kBasic, Discretization::kTrapezoid)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_Optimize, max_final_speed_line_search_exact, Objective::kMaxFinalSpeed,
+                  Algorithm::kLineSearch, Discretization::kExact)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_Optimize, max_final_speed_line_search_trapezoid, Objective::kMaxFinalSpeed,
+                  Algorithm::kLineSearch, Discretization::kTrapezoid)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_Optimize, max_final_speed_trust_region_exact, Objective::kMaxFinalSpeed,
+                  Algorithm::kTrustRegion, Discretization::kExact)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_Optimize, max_final_speed_trust_region_trapezoid, Objective::kMaxFinalSpeed,
+                  Algorithm::kTrustRegion, Discretization::kTrapezoid)
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 

@@ -78,7 +78,7 @@ class ClosedLoop : public ::testing::Test {
   }
 
   static TrialOutcome FlyReferenceOpenLoop(const TrialSetup& setup) {
-    const OpenLoopGuidance g(*mission_, model_, scp::BankCommandOf(*reference_, model_->scaling()));
+    const OpenLoopGuidance g(*mission_, model_, scp::BankCommandOf(*reference_));
     return g.Fly(setup);
   }
 

@@ -7,18 +7,41 @@
 #include <algorithm>
 
 #include "core/guidance/closed_loop.h"
+#include "core/plant/plant.h"
+#include "core/scp/verification.h"
 
 namespace corridor::guidance {
 namespace {
 
 const std::string kMission = std::string(CORRIDOR_SOURCE_DIR) + "/configs/missions/rlv-entry.yaml";
 
+// An exactly discretized reference holds each rate on its interval; resampled
+// onto a grid whose nodes fall between the reference's, each new rate is the
+// average held rate, so the bank still moves node to node as the reference's.
+TEST(Tracking, ResampleAveragesHeldRates) {
+  scp::NodeTrajectory t;
+  t.time_s = {0.0, 10.0, 20.0};
+  models::Vector7 x0 = models::Vector7::Zero(), x1 = x0, x2 = x0;
+  x1[models::kSigma] = 10.0;  // rate 1 on [0, 10]
+  x2[models::kSigma] = 40.0;  // rate 3 on [10, 20]
+  t.x = {x0, x1, x2};
+  t.u = {1.0, 3.0, 0.0};
+  const scp::NodeTrajectory r = Resample(t, 5.0, 20.0, 2, scp::Discretization::kExact);
+  ASSERT_EQ(r.size(), 3u);
+  for (std::size_t i = 0; i + 1 < r.size(); ++i) {
+    const double step = r.time_s[i + 1] - r.time_s[i];
+    EXPECT_NEAR(r.x[i][models::kSigma] + step * r.u[i], r.x[i + 1][models::kSigma], 1e-12) << i;
+  }
+  // [5, 12.5]: 5 s at rate 1 and 2.5 s at rate 3.
+  EXPECT_NEAR(r.u[0], (5.0 * 1.0 + 2.5 * 3.0) / 7.5, 1e-12);
+}
+
 TEST(Tracking, ResampleInterpolatesLinearly) {
   scp::NodeTrajectory t;
   t.time_s = {0.0, 10.0, 20.0};
   t.x = {models::Vector7::Zero(), models::Vector7::Constant(1.0), models::Vector7::Constant(3.0)};
   t.u = {0.0, 1.0, 3.0};
-  const scp::NodeTrajectory r = Resample(t, 5.0, 20.0, 3);
+  const scp::NodeTrajectory r = Resample(t, 5.0, 20.0, 3, scp::Discretization::kTrapezoid);
   ASSERT_EQ(r.size(), 4u);
   EXPECT_DOUBLE_EQ(r.time_s[1], 10.0);
   EXPECT_DOUBLE_EQ(r.x[0][0], 0.5);
@@ -32,9 +55,13 @@ class TrackingProblem : public ::testing::Test {
   static void SetUpTestSuite() {
     mission_ = new mission::Mission(mission::LoadMission(kMission));
     model_ = new models::EntryModel(mission_->model);
-    const scp::NodeTrajectory reference =
-        OptimizeReference(*mission_, *model_, scp::ParseScpSettings(*mission_->optimizer));
-    grid_ = new scp::NodeTrajectory(Resample(reference, 0.0, mission_->flight_time_s, 200));
+    // An exactly discretized reference, which the tracking tests below track
+    // with the exact discretization too (Exact()).
+    scp::ScpSettings settings = scp::ParseScpSettings(*mission_->optimizer);
+    settings.discretization = scp::Discretization::kExact;
+    const scp::NodeTrajectory reference = OptimizeReference(*mission_, *model_, settings);
+    grid_ = new scp::NodeTrajectory(
+        Resample(reference, 0.0, mission_->flight_time_s, 200, scp::Discretization::kExact));
   }
   static void TearDownTestSuite() {
     delete grid_;
@@ -44,13 +71,19 @@ class TrackingProblem : public ::testing::Test {
 
   // The entry state off the reference: 1.5 km high, 40 m/s fast, 0.1 deg
   // shallower.
-  static models::Vector7 Perturbed() {
+  static models::Vector7 Perturbed(double scale = 1.0) {
     models::Vector7 x = grid_->x.front();
     const models::Scaling& s = model_->scaling();
-    x[models::kR] += 1500.0 / s.length_m();
-    x[models::kV] += 40.0 / s.speed_m_s();
-    x[models::kGamma] += 0.1 * models::kDegToRad;
+    x[models::kR] += scale * 1500.0 / s.length_m();
+    x[models::kV] += scale * 40.0 / s.speed_m_s();
+    x[models::kGamma] += scale * 0.1 * models::kDegToRad;
     return x;
+  }
+
+  static TrackingSettings Exact() {
+    TrackingSettings t;
+    t.discretization = scp::Discretization::kExact;
+    return t;
   }
 
   static mission::Mission* mission_;
@@ -62,21 +95,99 @@ mission::Mission* TrackingProblem::mission_ = nullptr;
 models::EntryModel* TrackingProblem::model_ = nullptr;
 scp::NodeTrajectory* TrackingProblem::grid_ = nullptr;
 
-TEST_F(TrackingProblem, LinearizingAboutTheReferenceIsTheDefault) {
-  const TrackingSettings settings;
-  const TrackingResult a =
-      SolveTracking(*model_, *grid_, Perturbed(), mission_->limits, settings, nullptr);
-  const TrackingResult b =
-      SolveTracking(*model_, *grid_, Perturbed(), mission_->limits, settings, grid_);
-  ASSERT_TRUE(a.usable);
-  ASSERT_TRUE(b.usable);
-  ASSERT_EQ(a.plan.size(), b.plan.size());
-  for (std::size_t i = 0; i < a.plan.size(); ++i) {
-    EXPECT_EQ(a.plan.x[i], b.plan.x[i]) << "node " << i;
-    EXPECT_EQ(a.plan.u[i], b.plan.u[i]) << "node " << i;
+// The plan's bank history flown through the plant (nominal environment) from
+// the plan's first state, and the largest differences at the plan's nodes:
+// altitude (m), speed (m/s), flight path (deg).
+struct PredictionError {
+  double altitude_m = 0.0, speed_m_s = 0.0, flight_path_deg = 0.0;
+};
+PredictionError FlyPlan(const models::EntryModel& model, const mission::Mission& m,
+                        const scp::NodeTrajectory& plan) {
+  const models::Scaling& s = model.scaling();
+  plant::PlantOptions o = m.plant;
+  o.output_step_s = plan.time_s[1] - plan.time_s[0];
+  o.altitude_floor_m = -1e9;
+  const plant::FlightState start = plant::FlightState::FromScaled(plan.x[0], plan.time_s[0], s);
+  plant::Trajectory traj;
+  plant::Fly(model, {}, o, start, scp::BankCommandOf(plan), plan.time_s.back(), &traj);
+  EXPECT_EQ(traj.size(), plan.size());
+  PredictionError e;
+  for (std::size_t i = 0; i < std::min(traj.size(), plan.size()); ++i) {
+    const plant::FlightState p = plant::FlightState::FromScaled(plan.x[i], plan.time_s[i], s);
+    const plant::FlightState f = traj.StateAt(i);
+    e.altitude_m = std::max(e.altitude_m, std::abs(f.altitude_m - p.altitude_m));
+    e.speed_m_s = std::max(e.speed_m_s, std::abs(f.speed_m_s - p.speed_m_s));
+    e.flight_path_deg =
+        std::max(e.flight_path_deg, std::abs(f.flight_path_deg - p.flight_path_deg));
   }
-  // The plan starts at the current state and corrects toward the reference.
-  EXPECT_LT((a.plan.x.front() - Perturbed()).cwiseAbs().maxCoeff(), 1e-9);
+  return e;
+}
+
+// With zero error, the plan is the reference, and flown nominally it stays on
+// it: the reference is an exactly discretized optimum on this grid (8 s, no
+// resampling), so its nodes are the flight to RK4 accuracy plus the SCP's
+// last-step change (100 m, 1 m/s); the tracking correction is zero.
+TEST_F(TrackingProblem, ZeroErrorPlanFlownNominallyStaysOnTheReference) {
+  TrackingSettings settings = Exact();
+  settings.path_margin = {0.0, 0.0, 0.0};  // the reference holds the untightened limits
+  const TrackingResult r =
+      SolveTracking(*model_, *grid_, grid_->x.front(), mission_->limits, settings);
+  ASSERT_TRUE(r.usable);
+  const models::Scaling& s = model_->scaling();
+  for (std::size_t i = 0; i < r.plan.size(); ++i) {
+    EXPECT_LT(std::abs(r.plan.x[i][models::kR] - grid_->x[i][models::kR]) * s.length_m(), 100.0)
+        << i;
+    EXPECT_LT(std::abs(r.plan.x[i][models::kV] - grid_->x[i][models::kV]) * s.speed_m_s(), 2.0)
+        << i;
+  }
+  const PredictionError e = FlyPlan(*model_, *mission_, r.plan);
+  EXPECT_LT(e.altitude_m, 100.0);
+  EXPECT_LT(e.speed_m_s, 2.0);
+  EXPECT_LT(e.flight_path_deg, 0.05);
+}
+
+// With the default path margins the reference violates the tightened limits,
+// so even from the reference's own state the law corrects (the bank moves by
+// up to its 20 deg error bound). The plan is then the linear model's
+// prediction of the flight, with an error second order in the correction
+// plus the discretization's. The exact discretization's prediction must stay
+// within the optimizer's flown-versus-optimized bounds (100 m, 2 m/s) and
+// beat the trapezoid's several times over (same law, same state). From a
+// state off the reference the bank correction saturates as well and the
+// second-order error of cos(sigma) dominates both discretizations alike
+// (docs/guidance.md).
+TEST_F(TrackingProblem, PlanPredictsTheNominalFlight) {
+  TrackingSettings trapezoid;
+  trapezoid.discretization = scp::Discretization::kTrapezoid;
+  const models::Vector7 x0 = grid_->x.front();
+  const TrackingResult exact = SolveTracking(*model_, *grid_, x0, mission_->limits, Exact());
+  const TrackingResult trap = SolveTracking(*model_, *grid_, x0, mission_->limits, trapezoid);
+  ASSERT_TRUE(exact.usable);
+  ASSERT_TRUE(trap.usable);
+  const PredictionError e = FlyPlan(*model_, *mission_, exact.plan);
+  const PredictionError t = FlyPlan(*model_, *mission_, trap.plan);
+  EXPECT_LT(e.altitude_m, 100.0);
+  EXPECT_LT(e.speed_m_s, 2.0);
+  EXPECT_LT(e.altitude_m, 0.2 * t.altitude_m);
+  EXPECT_LT(e.speed_m_s, 0.2 * t.speed_m_s);
+}
+
+// Linearizing about another trajectory changes the model, not the cost: about
+// the perturbed flight's own plan, the law still starts from the measured
+// state and its prediction of the flight is at least as good.
+TEST_F(TrackingProblem, LinearizingAboutThePlanKeepsTheStateAndThePrediction) {
+  const TrackingResult first =
+      SolveTracking(*model_, *grid_, Perturbed(), mission_->limits, Exact());
+  ASSERT_TRUE(first.usable);
+  const TrackingResult about =
+      SolveTracking(*model_, *grid_, Perturbed(), mission_->limits, Exact(), &first.plan);
+  ASSERT_TRUE(about.usable);
+  EXPECT_LT((about.plan.x.front() - Perturbed()).cwiseAbs().maxCoeff(), 1e-9);
+  // A different linearization point gives a different (not bit-identical) plan.
+  EXPECT_GT((about.plan.x.back() - first.plan.x.back()).cwiseAbs().maxCoeff(), 0.0);
+  const PredictionError a = FlyPlan(*model_, *mission_, about.plan);
+  const PredictionError f = FlyPlan(*model_, *mission_, first.plan);
+  EXPECT_LT(a.altitude_m, f.altitude_m + 10.0);
 }
 
 // The entry state 1.5 km low and 40 m/s slow: the law wants more lift than
@@ -101,11 +212,11 @@ int SignCrossings(const scp::NodeTrajectory& plan, const scp::NodeTrajectory& re
 }
 
 TEST_F(TrackingProblem, KeepsTheBankOnTheReferencesSideOfZero) {
-  TrackingSettings free_sign;
+  TrackingSettings free_sign = Exact();
   free_sign.keep_reference_bank_sign = false;
   const models::Vector7 x0 = LowAndSlow(*grid_, model_->scaling());
   const TrackingResult crossing = SolveTracking(*model_, *grid_, x0, mission_->limits, free_sign);
-  const TrackingResult kept = SolveTracking(*model_, *grid_, x0, mission_->limits, {});
+  const TrackingResult kept = SolveTracking(*model_, *grid_, x0, mission_->limits, Exact());
   ASSERT_TRUE(crossing.usable);
   ASSERT_TRUE(kept.usable);
   // Without the constraint the linearized law reverses the bank against the
@@ -120,9 +231,9 @@ TEST_F(TrackingProblem, PathMarginTightensTheLinearizedLimits) {
   // The reference rides the dynamic-pressure limit late in the flight. With
   // a 5 % margin the plan's linearized dynamic pressure stays at or under
   // 95 % of the limit there; without it, it reaches above.
-  TrackingSettings none;
+  TrackingSettings none = Exact();
   none.path_margin = {0.0, 0.0, 0.0};
-  TrackingSettings five;
+  TrackingSettings five = Exact();
   five.path_margin = {0.0, 0.05, 0.0};
   const models::Vector7 x0 = grid_->x.front();
   const TrackingResult a = SolveTracking(*model_, *grid_, x0, mission_->limits, none);
@@ -148,9 +259,8 @@ TEST_F(TrackingProblem, RejectsALinearizationOffTheGrid) {
   shorter.time_s.pop_back();
   shorter.x.pop_back();
   shorter.u.pop_back();
-  EXPECT_THROW(
-      SolveTracking(*model_, *grid_, Perturbed(), mission_->limits, TrackingSettings{}, &shorter),
-      ApiError);
+  EXPECT_THROW(SolveTracking(*model_, *grid_, Perturbed(), mission_->limits, Exact(), &shorter),
+               ApiError);
 }
 
 }  // namespace
