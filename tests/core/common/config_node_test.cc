@@ -84,9 +84,13 @@ TEST(ConfigNode, DefaultsApplyOnlyWhenTheKeyIsAbsent) {
   EXPECT_EQ(root.GetEnum("absent", {"a", "b"}, "b"), "b");
   EXPECT_EQ(root.GetDoubleIn("absent", 0.0, 1.0, 0.5), 0.5);
   EXPECT_EQ(root.GetIntIn("absent", 0, 9, 4), 4);
-  // A null value counts as absent.
-  EXPECT_FALSE(root.Has("nothing"));
-  EXPECT_EQ(root.GetDouble("nothing", 2.0), 2.0);
+  // A null value (`~` or nothing) is not silently the default: it is an
+  // error naming the field (issue 17), even where a default exists.
+  EXPECT_TRUE(root.Has("nothing"));
+  const InputError null_value = Catch([&] { root.GetDouble("nothing", 2.0); });
+  EXPECT_EQ(null_value.field(), "nothing");
+  EXPECT_EQ(null_value.line(), 9);
+  EXPECT_TRUE(Contains(null_value.what(), "found nothing")) << null_value.what();
   // A present key is read, not defaulted.
   EXPECT_EQ(root.GetInt("steps", -1), 40);
   EXPECT_EQ(root.GetDouble("steps", -1.0), 40.0);
@@ -109,7 +113,7 @@ TEST(ConfigNode, WrongTypesNameTheFieldLineAndExpectation) {
   EXPECT_EQ(e.field(), "word");
   EXPECT_TRUE(Contains(e.what(), "test.yaml:10")) << e.what();
   EXPECT_TRUE(Contains(e.what(), "field 'word'")) << e.what();
-  EXPECT_TRUE(Contains(e.what(), "expected a number, found 'abc'")) << e.what();
+  EXPECT_TRUE(Contains(e.what(), "expected a number (in decimal notation), found 'abc'")) << e.what();
 
   e = Catch([&] { root.Child("vehicle").Child("aero").GetInt("cl"); });
   EXPECT_EQ(e.field(), "vehicle.aero.cl");
@@ -147,13 +151,17 @@ TEST(ConfigNode, ListElementsAreCheckedOneByOne) {
   EXPECT_EQ(e.line(), 1);
 }
 
-TEST(ConfigNode, NonFiniteNumbersAreRejected) {
-  const ConfigNode c = ConfigNode::LoadString("a: .inf\nb: -.inf\nc: .nan\n", "n.yaml");
-  for (const char* key : {"a", "b", "c"}) {
+TEST(ConfigNode, NonFiniteAndNonDecimalNumbersAreRejected) {
+  const ConfigNode c = ConfigNode::LoadString(
+      "a: .inf\nb: -.inf\nc: .nan\nd: 0x8\ne: \"40\"\n", "n.yaml");
+  for (const char* key : {"a", "b", "c", "d"}) {
     const InputError e = Catch([&] { c.GetDouble(key); });
     EXPECT_EQ(e.field(), key);
-    EXPECT_TRUE(Contains(e.what(), "expected a finite number")) << e.what();
+    EXPECT_TRUE(Contains(e.what(), "expected a number (in decimal notation)")) << e.what();
   }
+  const InputError quoted = Catch([&] { c.GetDouble("e"); });
+  EXPECT_EQ(quoted.field(), "e");
+  EXPECT_TRUE(Contains(quoted.what(), "found the quoted string '40'")) << quoted.what();
 }
 
 TEST(ConfigNode, IntegersAreNotTruncated) {
@@ -171,8 +179,7 @@ TEST(ConfigNode, MissingFieldsAreNamedByTheirFullPath) {
   EXPECT_TRUE(Contains(e.what(), "required field is missing")) << e.what();
   e = Catch([&] { root.GetString("nothing"); });
   EXPECT_EQ(e.field(), "nothing");
-  EXPECT_TRUE(Contains(e.what(), "required field is missing")) << e.what();
-  EXPECT_FALSE(root.OptionalChild("nothing").has_value());
+  EXPECT_TRUE(Contains(e.what(), "expected a string, found nothing")) << e.what();
   EXPECT_FALSE(root.OptionalChild("absent").has_value());
   ASSERT_TRUE(root.OptionalChild("steps").has_value());
   EXPECT_EQ(root.OptionalChild("steps")->AsInt(), 40);
@@ -275,7 +282,7 @@ TEST(ConfigNode, LoadFileReadsTheFileAndNamesIt) {
   std::filesystem::remove(path);
   const InputError missing = Catch([&] { ConfigNode::LoadFile(path); });
   EXPECT_EQ(missing.source(), path);
-  EXPECT_TRUE(Contains(missing.what(), "cannot open the file")) << missing.what();
+  EXPECT_TRUE(Contains(missing.what(), "the file does not exist")) << missing.what();
 }
 
 }  // namespace
