@@ -28,11 +28,13 @@ using testing::WriteCampaign;
 constexpr int kCycles = 3;
 constexpr int kTrials = 4;
 
-// A closed-loop campaign of Table 6.1 dispersions with few, coarse cycles.
+// A closed-loop campaign of Table 6.1 dispersions with few cycles. Each cycle
+// has 20 intervals: with fewer, every tracking solve fails and the trial is a
+// guidance failure (every cycle fell back), which would test nothing.
 std::string ClosedLoopText(const std::string& mode, int trials, const std::string& retention) {
   std::ostringstream s;
   s << "mission: mission.yaml\n"
-    << "guidance: {mode: " << mode << ", cycles: " << kCycles << ", intervals_per_cycle: 4}\n"
+    << "guidance: {mode: " << mode << ", cycles: " << kCycles << ", intervals_per_cycle: 20}\n"
     << "trials: " << trials << "\n"
     << "seed: 11\n"
     << "dispersions:\n"
