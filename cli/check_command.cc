@@ -31,7 +31,10 @@ int RunCheck(const CheckArgs& args) {
   const reports::Criteria criteria = reports::load_criteria(args.criteria_path);
   const reports::Store store = reports::read_store(args.store_path);
   std::vector<reports::CriterionResult> results = reports::evaluate_criteria(criteria, store);
-  if (store.complete.has_value() && !*store.complete) {
+  // A campaign that the sequential stopping rule ended with a decision is
+  // finished by that rule, not interrupted: it gates like a complete store.
+  const bool decided_early = store.stop_decision == "holds" || store.stop_decision == "fails";
+  if (store.complete.has_value() && !*store.complete && !decided_early) {
     // A store whose campaign has not finished gates nothing by default.
     reports::CriterionResult r;
     r.criterion.name = "the store is complete";

@@ -310,6 +310,7 @@ Store read_store(const std::string& path, const ReadOptions& options) {
         Bad(path, "/@complete", "an integer attribute (1 once every planned trial is stored)");
       }
     }
+    store.stop_decision = ReadStringAttribute(file, "stop_decision", path, false);
     store.limit_heat_rate_W_m2 = ReadOptionalDouble(file, "limit_heat_rate_W_m2", path);
     store.limit_dynamic_pressure_Pa = ReadOptionalDouble(file, "limit_dynamic_pressure_Pa", path);
     store.limit_normal_load_g = ReadOptionalDouble(file, "limit_normal_load_g", path);

@@ -82,6 +82,9 @@ struct Store {
   std::string mission_yaml;
   std::string guidance;
   std::optional<bool> complete;
+  // The sequential stopping rule's verdict (`holds`, `fails`, `undecided`)
+  // when the campaign ran with --stop-when-decided; empty otherwise.
+  std::string stop_decision;
   double limit_heat_rate_W_m2 = 0.0;
   double limit_dynamic_pressure_Pa = 0.0;
   double limit_normal_load_g = 0.0;
