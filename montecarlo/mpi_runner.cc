@@ -162,6 +162,10 @@ DistributedResult RunDistributed(const CampaignConfig& config, const RunOptions&
   // Rank 0 validates and prepares; every rank learns the outcome.
   Start start;
   std::optional<CampaignWriter> writer;
+  // Built once per process: by rank 0 before it writes anything (so that bad
+  // guidance settings are an InputError before any file), by the other ranks
+  // once rank 0 says the run goes ahead.
+  std::unique_ptr<guidance::Guidance> guidance;
   std::exception_ptr error;
   if (mpi.rank == 0) {
     try {
@@ -175,10 +179,9 @@ DistributedResult RunDistributed(const CampaignConfig& config, const RunOptions&
         d.result.nothing_to_do = true;
       } else {
         // Validation before files; rank 0 also stores the nominal trajectory.
-        const std::unique_ptr<guidance::Guidance> nominal_guidance =
-            MakeGuidance(config, config.mission);
+        guidance = MakeGuidance(config, config.mission);
         writer.emplace(config, options, std::move(plan));
-        writer->SetNominal(NominalOf(config, *nominal_guidance));
+        writer->SetNominal(NominalOf(config, *guidance));
         start.first = writer->committed();
       }
     } catch (const InputError&) {
@@ -196,11 +199,9 @@ DistributedResult RunDistributed(const CampaignConfig& config, const RunOptions&
     return d;
   }
 
-  const std::unique_ptr<guidance::Guidance> guidance = MakeGuidance(config, config.mission);
+  if (!guidance) guidance = MakeGuidance(config, config.mission);
   const int threads = ThreadCount(options);
-  const std::int64_t per_rank =
-      options.window > 0 ? static_cast<std::int64_t>(options.window)
-                         : std::max<std::int64_t>(32, 8 * static_cast<std::int64_t>(threads));
+  const auto per_rank = static_cast<std::int64_t>(WindowOf(options, threads));
   const std::int64_t round = per_rank * mpi.size;
   tbb::task_arena arena(threads);
 

@@ -1,17 +1,13 @@
 #include "montecarlo/runner.h"
 
-#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <ctime>
-#include <exception>
 #include <limits>
-#include <map>
-#include <mutex>
-#include <thread>
+#include <optional>
 
 #include "core/common/error.h"
 #include "montecarlo/nominal.h"
@@ -46,6 +42,11 @@ int ThreadCount(const RunOptions& options) {
   return options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
 }
 
+std::size_t WindowOf(const RunOptions& options, int threads) {
+  return options.window > 0 ? options.window
+                            : std::max<std::size_t>(64, 16 * static_cast<std::size_t>(threads));
+}
+
 RunResult RunCampaign(const CampaignConfig& config, const RunOptions& options) {
   RunPlan plan = CampaignWriter::Plan(config, options);
   if (plan.nothing_to_do) {
@@ -59,114 +60,73 @@ RunResult RunCampaign(const CampaignConfig& config, const RunOptions& options) {
   // Validates the guidance settings before any file is touched.
   const std::unique_ptr<guidance::Guidance> guidance = MakeGuidance(config, config.mission);
   const int threads = ThreadCount(options);
-  const std::size_t window =
-      options.window > 0 ? options.window
-                         : std::max<std::size_t>(64, 16 * static_cast<std::size_t>(threads));
+  const std::size_t window = WindowOf(options, threads);
 
   // From here on files are written.
   CampaignWriter writer(config, options, std::move(plan));
   writer.SetNominal(NominalOf(config, *guidance));
   const std::int64_t planned = writer.planned();
 
-  // Shared state between the workers and the writer (this thread).
-  std::mutex mutex;
-  std::condition_variable writer_cv;   // a trial finished, or the workers are done
-  std::condition_variable workers_cv;  // the commit point advanced, or abort
-  std::map<std::int64_t, TrialRecord> pending;
-  std::int64_t next_commit = writer.committed();
-  bool workers_done = false;
-  std::atomic<bool> abort{false};
-  std::atomic<std::int64_t> next_claim{writer.committed()};
   std::atomic<bool> stop_from_callback{false};
   auto stop_requested = [&options, &stop_from_callback]() {
     return stop_from_callback.load() || (options.stop != nullptr && *options.stop != 0);
   };
 
-  std::exception_ptr worker_error;
-  std::thread pool([&]() {
-    try {
-      tbb::task_arena arena(threads);
-      arena.execute([&]() {
-        tbb::parallel_for(0, threads, [&](int) {
-          for (;;) {
-            if (abort.load() || stop_requested()) return;
-            const std::int64_t k = next_claim.fetch_add(1);
-            if (k >= planned) return;
-            {
-              std::unique_lock lock(mutex);
-              workers_cv.wait(lock, [&]() {
-                return k < next_commit + static_cast<std::int64_t>(window) || abort.load() ||
-                       stop_requested();
-              });
-              // A trial claimed but not started when a stop arrives is left
-              // for a resume: it was never committed.
-              if (abort.load() || stop_requested()) return;
-            }
-            FlownTrial f = FlyTrial(config, *guidance, k, planned);
-            const bool keep = config.retention.MayRetain(k, f.outcome.status);
-            TrialRecord record = MakeRecord(k, std::move(f.inputs), std::move(f.outcome), keep);
-            {
-              std::lock_guard lock(mutex);
-              pending.emplace(k, std::move(record));
-            }
-            writer_cv.notify_one();
-          }
-        });
-      });
-    } catch (...) {
-      worker_error = std::current_exception();
+  // A token of the pipeline: a trial index and, once flown, its record. A
+  // trial whose flight was skipped because a stop arrived first has no
+  // record; nothing after it is committed (a resume flies it and the rest).
+  struct Token {
+    std::int64_t index = 0;
+    std::optional<TrialRecord> record;
+  };
+  std::int64_t next_index = writer.committed();
+  bool gap = false;  // a skipped trial was met: commit nothing more
+
+  // Three stages with at most `window` trials alive at once: a serial source
+  // hands out trial indices in order, the flights run in parallel, and a
+  // serial in-order sink commits each trial to the journal, so commits happen
+  // in trial_index order on one thread at a time (HDF5 and the journal are
+  // never touched concurrently) whatever the order in which flights end.
+  auto source = [&](tbb::flow_control& control) -> Token {
+    if (next_index >= planned || stop_requested()) {
+      control.stop();
+      return Token{};
     }
-    {
-      std::lock_guard lock(mutex);
-      workers_done = true;
+    return Token{next_index++, std::nullopt};
+  };
+  auto fly = [&](Token token) -> Token {
+    // A trial handed out but not yet started when a stop arrives is left for
+    // a resume: it was never committed.
+    if (stop_requested()) return token;
+    FlownTrial f = FlyTrial(config, *guidance, token.index, planned);
+    const bool keep = config.retention.MayRetain(token.index, f.outcome.status);
+    token.record = MakeRecord(token.index, std::move(f.inputs), std::move(f.outcome), keep);
+    return token;
+  };
+  auto commit = [&](Token token) {
+    if (gap || !token.record) {
+      gap = true;
+      return;
     }
-    writer_cv.notify_one();
+    if (options.stop_after_commit && !stop_from_callback.load() &&
+        options.stop_after_commit(*token.record)) {
+      stop_from_callback = true;
+    }
+    std::vector<TrialRecord> batch;
+    batch.push_back(std::move(*token.record));
+    writer.Commit(batch);
+    writer.ShowProgress();
+    writer.MaybeCheckpoint();
+  };
+
+  tbb::task_arena arena(threads);
+  arena.execute([&]() {
+    tbb::parallel_pipeline(
+        window, tbb::make_filter<void, Token>(tbb::filter_mode::serial_in_order, source) &
+                    tbb::make_filter<Token, Token>(tbb::filter_mode::parallel, fly) &
+                    tbb::make_filter<Token, void>(tbb::filter_mode::serial_in_order, commit));
   });
 
-  std::exception_ptr writer_error;
-  try {
-    for (;;) {
-      std::vector<TrialRecord> batch;
-      bool done = false;
-      {
-        std::unique_lock lock(mutex);
-        writer_cv.wait_for(lock, std::chrono::milliseconds(200), [&]() {
-          return workers_done || (!pending.empty() && pending.begin()->first == next_commit);
-        });
-        while (!pending.empty() && pending.begin()->first == next_commit) {
-          batch.push_back(std::move(pending.begin()->second));
-          pending.erase(pending.begin());
-          ++next_commit;
-        }
-        done = workers_done && (pending.empty() || pending.begin()->first != next_commit);
-      }
-      // Wakes workers waiting on the window (the commit point moved, or a
-      // stop was requested and they should leave).
-      if (options.stop_after_commit && !stop_from_callback.load()) {
-        for (const TrialRecord& record : batch) {
-          if (options.stop_after_commit(record)) {
-            stop_from_callback = true;
-            break;
-          }
-        }
-      }
-      workers_cv.notify_all();
-      writer.Commit(batch);
-      writer.ShowProgress();
-      if (done) break;
-      writer.MaybeCheckpoint();
-    }
-  } catch (...) {
-    writer_error = std::current_exception();
-    abort = true;
-    workers_cv.notify_all();
-  }
-  pool.join();
-  if (writer_error) std::rethrow_exception(writer_error);
-  if (worker_error) std::rethrow_exception(worker_error);
-
-  // Trials finished beyond a gap (only after a stop) were never committed; a
-  // resume flies them again.
   RunResult result = writer.Finish(stop_requested());
   result.threads = threads;
   return result;

@@ -1,20 +1,21 @@
 #pragma once
-// The campaign runner: trials in parallel on oneTBB worker threads, one
-// writer (the calling thread) committing them to the journal in trial_index
-// order and checkpointing the HDF5 store.
+// The campaign runner: a oneTBB pipeline of three stages on `threads`
+// threads. A serial source hands out trial indices in increasing order, the
+// flights run in parallel, and a serial in-order sink commits each finished
+// trial to the journal in trial_index order and checkpoints the HDF5 store
+// (one stage at a time touches files, so HDF5 is never called concurrently).
 //
 // Reproducibility: trial k is set up only from DispersionSet::Sample(seed,
 // k, trials_planned), so its inputs and outcome do not depend on the thread
 // count, the order in which trials finish, or a resume.
 //
-// Memory: workers claim trials in increasing index order and a worker does
-// not start trial k until k < (first uncommitted trial) + window, so at most
-// `window` finished trials wait for the writer, whatever the number of
-// trials. Trajectories that the retention policy will not keep are dropped
-// as soon as a trial ends ("worst n" keeps a bounded set of candidates).
+// Memory: at most `window` trials are alive at once (handed out, flying or
+// waiting for the sink), whatever the number of trials. Trajectories that
+// the retention policy will not keep are dropped as soon as a trial ends
+// ("worst n" keeps a bounded set of candidates).
 //
-// Stopping: when *stop becomes non-zero (a signal handler sets it), workers
-// claim no new trial, trials in flight finish, everything contiguous is
+// Stopping: when *stop becomes non-zero (a signal handler sets it), no new
+// trial is handed out or started, trials in flight finish, everything contiguous is
 // committed and a final store is written with complete = 0; the journal is
 // kept so that --resume continues exactly where the run stopped.
 
@@ -51,8 +52,14 @@ struct RunOptions {
   // exactly as *stop does; the trials of the batch being committed are still
   // committed. `corridor run --stop-when-decided` uses it.
   std::function<bool(const TrialRecord& record)> stop_after_commit;
-  std::size_t window = 0;  // reorder window; 0 chooses max(64, 16 x threads)
+  std::size_t window = 0;  // trials alive at once; 0 chooses WindowOf's default
 };
+
+// The number of trials alive at once for `threads` worker threads:
+// options.window, or max(64, 16 x threads) when it is 0. The threaded runner
+// bounds its pipeline with it and the MPI runner flies rounds of this many
+// trials per rank.
+std::size_t WindowOf(const RunOptions& options, int threads);
 
 struct RunResult {
   std::int64_t trials_planned = 0;
