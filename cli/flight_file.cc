@@ -3,6 +3,7 @@
 #include "cli/output.h"
 #include "core/common/files.h"
 #include "core/h5/h5.h"
+#include "core/io/mission_files.h"
 #include "core/io/trajectory_io.h"
 #include "corridor/version.h"
 
@@ -15,6 +16,7 @@ void WriteFlightFile(const std::string& path, const mission::Mission& mission,
   file.SetAttribute("created_utc", UtcNow());
   file.SetAttribute("guidance", guidance);
   file.SetAttribute("mission_yaml", mission.text);
+  io::WriteMissionFiles(file, mission.data_files);
   io::WriteTrajectory(file, "/trajectory", trajectory);
   file.Flush();
 }

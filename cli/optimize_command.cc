@@ -14,6 +14,7 @@
 #include "core/common/error.h"
 #include "core/common/files.h"
 #include "core/h5/h5.h"
+#include "core/io/mission_files.h"
 #include "core/io/trajectory_io.h"
 #include "core/scp/free_time.h"
 #include "core/scp/scp.h"
@@ -70,6 +71,7 @@ int RunOptimize(const OptimizeArgs& args) {
     file.SetAttribute("corridor_version", kVersion);
     file.SetAttribute("created_utc", UtcNow());
     file.SetAttribute("mission_yaml", m.text);
+    io::WriteMissionFiles(file, m.data_files);
     file.SetAttribute("objective", scp::ToString(settings.objective));
     file.SetAttribute("algorithm", scp::ToString(settings.algorithm));
     file.SetAttribute("status", scp::ToString(result.status));

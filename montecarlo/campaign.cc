@@ -113,7 +113,8 @@ CampaignConfig LoadCampaign(const std::string& path) {
 
 CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
                              const std::string& base_dir,
-                             const std::optional<std::string>& mission_text) {
+                             const std::optional<std::string>& mission_text,
+                             const std::map<std::string, std::string>& mission_files) {
   const ConfigNode root = ConfigNode::LoadString(text, source);
   root.ExpectOnly({"name", "description", "mission", "guidance", "trials", "seed", "dispersions",
                    "retention", "mission_change"});
@@ -123,8 +124,9 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
 
   const std::string mission_entry = root.GetString("mission");
   if (mission_text) {
-    c.mission = mission::ParseMission(
-        ConfigNode::LoadString(*mission_text, source + ":mission_yaml"), *mission_text);
+    c.mission =
+        mission::ParseMission(ConfigNode::LoadString(*mission_text, source + ":mission_yaml"),
+                              *mission_text, &mission_files);
   } else {
     fs::path p(mission_entry);
     if (p.is_relative()) p = fs::path(base_dir) / p;

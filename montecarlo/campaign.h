@@ -8,6 +8,7 @@
 // campaign throws InputError naming the file, the line and the field.
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -69,9 +70,12 @@ CampaignConfig LoadCampaign(const std::string& path);
 // not read from disk: that text is parsed as the mission instead (this is how
 // a rerun rebuilds a campaign from its store alone). Otherwise `mission:` is
 // resolved relative to `base_dir`.
+// `mission_files` are then the copies of the data files it names
+// (mission::ParseMission's stored_files).
 CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
                              const std::string& base_dir,
-                             const std::optional<std::string>& mission_text = std::nullopt);
+                             const std::optional<std::string>& mission_text = std::nullopt,
+                             const std::map<std::string, std::string>& mission_files = {});
 
 // The guidance law of a campaign, built once and shared by every worker:
 // open-loop flies the constant `bank_deg`; offline and online first optimize

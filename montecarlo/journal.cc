@@ -61,6 +61,11 @@ std::string EncodeHeader(const JournalHeader& h) {
   e.PutString(h.created_utc);
   e.PutString(h.config_yaml);
   e.PutString(h.mission_yaml);
+  e.Put<std::uint64_t>(h.mission_files.size());
+  for (const auto& [name, text] : h.mission_files) {
+    e.PutString(name);
+    e.PutString(text);
+  }
   return e.Take();
 }
 
@@ -86,6 +91,11 @@ JournalReader::JournalReader(const std::string& path) : path_(path) {
       header_.created_utc = d.GetString();
       header_.config_yaml = d.GetString();
       header_.mission_yaml = d.GetString();
+      const auto files = d.Get<std::uint64_t>();
+      for (std::uint64_t i = 0; i < files; ++i) {
+        std::string name = d.GetString();
+        header_.mission_files[std::move(name)] = d.GetString();
+      }
     }
   } catch (const std::runtime_error&) {
     ::close(fd_);

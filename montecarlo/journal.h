@@ -16,6 +16,7 @@
 // and resume truncates the file there.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -30,6 +31,8 @@ struct JournalHeader {
   std::string created_utc;
   std::string config_yaml;
   std::string mission_yaml;
+  // The mission's data files (mission::Mission::data_files): name -> text.
+  std::map<std::string, std::string> mission_files;
 };
 
 enum class RecordKind : std::uint32_t { kHeader = 1, kTrial = 2 };

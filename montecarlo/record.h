@@ -92,7 +92,7 @@ TrialRecord MakeRecord(std::int64_t trial_index, std::vector<double> inputs,
 // The version of the binary payloads (records and the journal header). A
 // reader refuses a payload of another version.
 // 3: encoded in table order; 4: the trial record gained termination_code.
-inline constexpr std::uint32_t kPayloadVersion = 4;
+inline constexpr std::uint32_t kPayloadVersion = 5;
 
 // Binary payload of a record, in the machine's native byte order, and its
 // inverse. Decode throws std::runtime_error for a malformed payload.

@@ -106,15 +106,15 @@ RerunResult RerunTrial(const std::string& store_path, std::int64_t trial_index) 
         "command line", 0, "--trial",
         fmt::format("a trial index in [0, {}) for '{}'", info.trials_planned, store_path));
   }
-  RerunResult r{
-      ParseCampaign(info.config_yaml, store_path + ":config_yaml", ".", info.mission_yaml),
-      info.seed,
-      info.trials_planned,
-      {},
-      {},
-      std::nullopt,
-      false,
-      ""};
+  RerunResult r{ParseCampaign(info.config_yaml, store_path + ":config_yaml", ".", info.mission_yaml,
+                              info.mission_files),
+                info.seed,
+                info.trials_planned,
+                {},
+                {},
+                std::nullopt,
+                false,
+                ""};
   // The stored seed is authoritative (it equals the configuration's).
   r.config.seed = info.seed;
   const std::unique_ptr<guidance::Guidance> g = MakeGuidance(r.config, r.config.mission);

@@ -14,6 +14,7 @@
 
 #include "core/common/error.h"
 #include "core/h5/h5.h"
+#include "core/io/mission_files.h"
 #include "core/io/trajectory_io.h"
 #include "corridor/version.h"
 #include "montecarlo/journal.h"
@@ -171,6 +172,7 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
     file.SetAttribute("trials_planned", header.trials_planned);
     file.SetAttribute("config_yaml", header.config_yaml);
     file.SetAttribute("mission_yaml", header.mission_yaml);
+    io::WriteMissionFiles(file, header.mission_files);
     file.SetAttribute("guidance", config.guidance_mode);
     file.SetAttribute("retention", retention.Describe());
     const mission::Mission& m = config.mission;
@@ -268,6 +270,7 @@ StoreInfo ReadStoreInfoUnguarded(const std::string& path) {
   StoreInfo info;
   info.config_yaml = file.GetAttribute<std::string>("config_yaml");
   info.mission_yaml = file.GetAttribute<std::string>("mission_yaml");
+  info.mission_files = io::ReadMissionFiles(file);
   info.guidance = file.HasAttribute("guidance") ? file.GetAttribute<std::string>("guidance") : "";
   info.created_utc =
       file.HasAttribute("created_utc") ? file.GetAttribute<std::string>("created_utc") : "";

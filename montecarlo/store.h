@@ -14,6 +14,7 @@
 // store by `corridor run --resume`.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -69,6 +70,9 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
 struct StoreInfo {
   std::string config_yaml;
   std::string mission_yaml;
+  // Copies of the mission's data files (root attribute `mission_files`, a
+  // JSON object name -> text; empty for a store written before it existed).
+  std::map<std::string, std::string> mission_files;
   std::string guidance;
   std::string created_utc;
   std::uint64_t seed = 0;

@@ -82,6 +82,7 @@ RunPlan CampaignWriter::Plan(const CampaignConfig& config, const RunOptions& opt
     p.header.created_utc = UtcNow();
     p.header.config_yaml = config.text;
     p.header.mission_yaml = config.mission.text;
+    p.header.mission_files = config.mission.data_files;
     return p;
   }
   if (!fs::exists(journal_path, ec)) {
@@ -114,6 +115,11 @@ RunPlan CampaignWriter::Plan(const CampaignConfig& config, const RunOptions& opt
     throw InputError(config.mission.source, 0, "",
                      "the mission file differs from the one the stored campaign was started "
                      "with; refusing to resume");
+  }
+  if (p.header.mission_files != config.mission.data_files) {
+    throw InputError(config.mission.source, 0, "",
+                     "a data file the mission names (a CSV table) differs from the one the "
+                     "stored campaign was started with; refusing to resume");
   }
   if (options.trials && *options.trials != p.header.trials_planned) {
     throw InputError("command line", 0, "--trials",

@@ -11,6 +11,8 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <system_error>
 
 #include "core/common/error.h"
@@ -103,6 +105,16 @@ void CheckInputFile(const std::string& path, const std::string& what) {
   if (!fs::exists(path, ec)) {
     throw InputError(path, 0, "", fmt::format("expected {}; the file does not exist", what));
   }
+}
+
+std::string ReadInputFile(const std::string& path, const std::string& what) {
+  CheckInputFile(path, what);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", fmt::format("cannot open {} for reading", what));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path, 0, "", fmt::format("cannot read {}", what));
+  return text.str();
 }
 
 FileLock::FileLock(std::string path, const std::string& owner_hint) : path_(std::move(path)) {

@@ -37,6 +37,10 @@ void CheckOutputIsNotInput(const std::string& output, const std::string& field,
 // file ("a mission file").
 void CheckInputFile(const std::string& path, const std::string& what);
 
+// The whole text of the input file `path`: CheckInputFile, then read.
+// Throws InputError naming `path` when it cannot be opened or read.
+std::string ReadInputFile(const std::string& path, const std::string& what);
+
 // An exclusive advisory lock (flock(2)) on the file `path`, held by this
 // process from construction until destruction; the file is created when
 // missing and removed when the lock is released. A second process (or a

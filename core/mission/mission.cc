@@ -4,8 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <map>
 
 #include "core/common/error.h"
 #include "core/common/files.h"
@@ -26,19 +25,54 @@ models::Planet ParsePlanet(const ConfigNode& node) {
 }
 
 // A file named in a mission, relative to the mission file's directory.
-std::string MissionRelativePath(const ConfigNode& node, const std::string& key) {
-  const std::string name = node.GetString(key);
-  if (name.empty()) node.FailAt(key, "expected a file name");
+std::string MissionRelativePath(const ConfigNode& node, const std::string& name) {
   if (name.front() == '/') return name;
   const std::string& source = node.source();
   const std::size_t slash = source.find_last_of('/');
   return slash == std::string::npos ? name : source.substr(0, slash + 1) + name;
 }
 
+// Reads the CSV data files a mission names (`table: FILE`). A mission read
+// from disk reads them relative to the mission file and records each text in
+// Mission::data_files under the name the mission gives it; a mission rebuilt
+// from stored copies (ParseMission's `stored_files`) reads only those copies.
+class DataFileReader {
+ public:
+  DataFileReader(const std::map<std::string, std::string>* stored,
+                 std::map<std::string, std::string>* record)
+      : stored_(stored), record_(record) {}
+
+  models::CsvTable Read(const ConfigNode& node, const std::string& key) const {
+    const std::string name = node.GetString(key);
+    if (name.empty()) node.FailAt(key, "expected a file name");
+    std::string text;
+    std::string source;
+    if (stored_ != nullptr) {
+      const auto it = stored_->find(name);
+      if (it == stored_->end()) {
+        node.FailAt(key,
+                    fmt::format("a data file with a stored copy; the copies hold no '{}'", name));
+      }
+      text = it->second;
+      source = fmt::format("{} (stored copy of '{}')", node.source(), name);
+    } else {
+      source = MissionRelativePath(node, name);
+      text = ReadInputFile(source, "a CSV table");
+    }
+    models::CsvTable table = models::ParseCsvTable(text, source);
+    (*record_)[name] = std::move(text);
+    return table;
+  }
+
+ private:
+  const std::map<std::string, std::string>* stored_;
+  std::map<std::string, std::string>* record_;
+};
+
 // The angle-of-attack schedule table: columns (speed_m_s | mach), alpha_deg.
 std::shared_ptr<const models::LinearTable1D> ReadAlphaSchedule(
-    const std::string& path, models::AeroTables::ScheduleAxis* axis) {
-  const models::CsvTable t = models::ReadCsvTable(path);
+    const models::CsvTable& t, models::AeroTables::ScheduleAxis* axis) {
+  const std::string& path = t.source;
   const int a = t.Column("alpha_deg");
   const int v = t.Column("speed_m_s") >= 0 ? t.Column("speed_m_s") : t.Column("mach");
   if (t.header.size() != 2 || a < 0 || v < 0) {
@@ -59,30 +93,31 @@ std::shared_ptr<const models::LinearTable1D> ReadAlphaSchedule(
 
 // An aerodynamic coefficient table entry: {table: FILE, scale: S}.
 std::shared_ptr<const models::BilinearTable2D> ReadCoefficientTable(const ConfigNode& node,
+                                                                    const DataFileReader& files,
                                                                     double* scale) {
   node.ExpectOnly({"table", "scale"});
   *scale = node.GetDoubleIn("scale", 1e-6, 1e6, 1.0);
   return std::make_shared<const models::BilinearTable2D>(
-      models::ReadGridTable(MissionRelativePath(node, "table"), "mach", "alpha_deg"));
+      models::GridTableOf(files.Read(node, "table"), "mach", "alpha_deg"));
 }
 
-models::AeroModel ParseAeroTables(const ConfigNode& node) {
+models::AeroModel ParseAeroTables(const ConfigNode& node, const DataFileReader& files) {
   const ConfigNode aoa = node.Child("angle_of_attack");
   aoa.ExpectOnly({"table"});
   models::AeroTables t;
-  const std::string schedule_path = MissionRelativePath(aoa, "table");
-  t.alpha_schedule = ReadAlphaSchedule(schedule_path, &t.schedule_axis);
-  t.lift = ReadCoefficientTable(node.Child("lift_coefficient"), &t.lift_scale);
+  const models::CsvTable schedule = files.Read(aoa, "table");
+  t.alpha_schedule = ReadAlphaSchedule(schedule, &t.schedule_axis);
+  t.lift = ReadCoefficientTable(node.Child("lift_coefficient"), files, &t.lift_scale);
   if (!node.Child("drag_coefficient").IsMap()) {
     node.FailAt("drag_coefficient", "expected {table: FILE} like lift_coefficient");
   }
-  t.drag = ReadCoefficientTable(node.Child("drag_coefficient"), &t.drag_scale);
+  t.drag = ReadCoefficientTable(node.Child("drag_coefficient"), files, &t.drag_scale);
   // The schedule must stay inside both tables' alpha range.
   const std::vector<double>& alpha = t.alpha_schedule->y();
   const auto [lo, hi] = std::minmax_element(alpha.begin(), alpha.end());
   for (const auto* table : {t.lift.get(), t.drag.get()}) {
     if (*lo < table->y().front() || *hi > table->y().back()) {
-      throw InputError(schedule_path, 0, "alpha_deg",
+      throw InputError(schedule.source, 0, "alpha_deg",
                        fmt::format("the schedule reaches [{:g}, {:g}] deg, outside the aero "
                                    "tables' angle-of-attack range [{:g}, {:g}] deg",
                                    *lo, *hi, table->y().front(), table->y().back()));
@@ -91,7 +126,7 @@ models::AeroModel ParseAeroTables(const ConfigNode& node) {
   return models::AeroModel(std::move(t));
 }
 
-models::Vehicle ParseVehicle(const ConfigNode& node) {
+models::Vehicle ParseVehicle(const ConfigNode& node, const DataFileReader& files) {
   node.ExpectOnly({"mass_kg", "reference_area_m2", "nose_radius_m", "angle_of_attack",
                    "lift_coefficient", "drag_coefficient"});
   models::Vehicle v;
@@ -99,7 +134,7 @@ models::Vehicle ParseVehicle(const ConfigNode& node) {
   v.reference_area_m2 = node.GetDoubleIn("reference_area_m2", 1e-6, 1e6);
   if (node.Has("nose_radius_m")) v.nose_radius_m = node.GetDoubleIn("nose_radius_m", 1e-4, 1e3);
   if (node.Has("lift_coefficient") && node.Child("lift_coefficient").IsMap()) {
-    v.aero = ParseAeroTables(node);
+    v.aero = ParseAeroTables(node, files);
     return v;
   }
   models::AeroModelParameters a;
@@ -134,7 +169,8 @@ models::GasProperties ParseGas(const ConfigNode& node) {
 }
 
 std::shared_ptr<const models::AtmosphereModel> ParseAtmosphere(const ConfigNode& node,
-                                                               const models::Planet& planet) {
+                                                               const models::Planet& planet,
+                                                               const DataFileReader& files) {
   const std::string model = node.GetEnum("model", {"us76", "exponential", "table"});
   if (model == "us76") {
     node.ExpectOnly({"model"});
@@ -142,7 +178,7 @@ std::shared_ptr<const models::AtmosphereModel> ParseAtmosphere(const ConfigNode&
   }
   if (model == "table") {
     node.ExpectOnly({"model", "table", "gas_constant_J_kg_K", "heat_capacity_ratio"});
-    return models::LoadTableAtmosphere(MissionRelativePath(node, "table"), ParseGas(node));
+    return models::TableAtmosphereOf(files.Read(node, "table"), ParseGas(node));
   }
   node.ExpectOnly({"model", "density0_kg_m3", "scale_height_m", "temperature_K",
                    "gas_constant_J_kg_K", "heat_capacity_ratio"});
@@ -304,17 +340,19 @@ void ParseFlightTimeAndTerminal(const ConfigNode& root, Mission& m) {
 
 }  // namespace
 
-Mission ParseMission(const ConfigNode& root, const std::string& text) {
+Mission ParseMission(const ConfigNode& root, const std::string& text,
+                     const std::map<std::string, std::string>* stored_files) {
   root.ExpectOnly({"name", "description", "planet", "vehicle", "atmosphere",
                    "heat_rate_coefficient", "heat_rate", "entry", "target", "flight_time_s",
                    "terminal", "limits", "plant", "optimizer", "guidance"});
   Mission m;
   m.source = root.source();
   m.text = text;
+  const DataFileReader files(stored_files, &m.data_files);
   m.name = root.GetString("name");
   if (root.Has("planet")) m.model.planet = ParsePlanet(root.Child("planet"));
-  m.model.vehicle = ParseVehicle(root.Child("vehicle"));
-  m.model.atmosphere = ParseAtmosphere(root.Child("atmosphere"), m.model.planet);
+  m.model.vehicle = ParseVehicle(root.Child("vehicle"), files);
+  m.model.atmosphere = ParseAtmosphere(root.Child("atmosphere"), m.model.planet, files);
   ParseHeatRate(root, m.model.vehicle, &m.model, &m.sutton_graves_constant, &m.heat_rate_power_law);
   m.entry = ParseEntry(root.Child("entry"));
   m.target = ParseTarget(root.Child("target"));
@@ -341,12 +379,7 @@ Mission ParseMission(const ConfigNode& root, const std::string& text) {
 }
 
 Mission LoadMission(const std::string& path) {
-  CheckInputFile(path, "a mission file");
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open the mission file for reading");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = ReadInputFile(path, "a mission file");
   return ParseMission(ConfigNode::LoadString(text, path), text);
 }
 

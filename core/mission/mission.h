@@ -4,6 +4,7 @@
 // See docs/file-formats.md ("Mission files") for the schema; configs/missions/ holds the
 // shipped examples.
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -54,6 +55,10 @@ struct Mission {
   std::string name;
   std::string source;  // the file it was read from
   std::string text;    // the file's text, stored with results for provenance
+  // The text of every data file (CSV table) the mission names, by the name
+  // it gives the file (`table: ../vehicles/rlv/cl.csv`). Stored with results
+  // beside `text`, so that a store rebuilds the mission without the files.
+  std::map<std::string, std::string> data_files;
   models::EntryModelConfig model;
   // With `heat_rate: {model: sutton-graves}`, the planet constant k (the
   // heat-rate coefficient is then k / sqrt(vehicle.nose_radius_m)).
@@ -82,7 +87,12 @@ struct Mission {
 // line and the field for unknown keys, missing fields, wrong types and
 // out-of-range values.
 Mission LoadMission(const std::string& path);
-Mission ParseMission(const ConfigNode& root, const std::string& text);
+// Parses a mission's text (`root` is its YAML). The data files it names are
+// read from disk relative to root.source(), unless `stored_files` is given:
+// then they are read only from those copies (Mission::data_files of the
+// mission as first read), and a name without a copy is an InputError.
+Mission ParseMission(const ConfigNode& root, const std::string& text,
+                     const std::map<std::string, std::string>* stored_files = nullptr);
 
 // Dispersible mission quantities: the numeric parts of a mission a campaign
 // may disperse by dotted path (docs/file-formats.md, "Dispersing mission

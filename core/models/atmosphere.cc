@@ -132,7 +132,11 @@ SoundSpeed TableAtmosphere::SpeedOfSound(double altitude_m) const {
 
 std::shared_ptr<const AtmosphereModel> LoadTableAtmosphere(const std::string& path,
                                                            GasProperties gas) {
-  const CsvTable t = ReadCsvTable(path);
+  return TableAtmosphereOf(ReadCsvTable(path), gas);
+}
+
+std::shared_ptr<const AtmosphereModel> TableAtmosphereOf(const CsvTable& t, GasProperties gas) {
+  const std::string& path = t.source;
   const char* names[3] = {"altitude_m", "density_kg_m3", "temperature_K"};
   if (t.header.size() != 3) {
     throw InputError(path, 0, "", "expected the columns altitude_m, density_kg_m3, temperature_K");

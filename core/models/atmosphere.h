@@ -82,6 +82,8 @@ class TableAtmosphere final : public AtmosphereModel {
 // non-increasing altitude or a density or temperature that is not positive.
 std::shared_ptr<const AtmosphereModel> LoadTableAtmosphere(const std::string& path,
                                                            GasProperties gas);
+// The same for a table already read (ParseCsvTable of a stored copy).
+std::shared_ptr<const AtmosphereModel> TableAtmosphereOf(const CsvTable& table, GasProperties gas);
 
 // The 1976 U.S. Standard Atmosphere on geometric altitude.
 //

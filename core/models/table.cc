@@ -6,7 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
+#include <sstream>
 
 #include "core/common/error.h"
 #include "core/common/files.h"
@@ -92,9 +92,11 @@ int CsvTable::Column(const std::string& name) const {
 }
 
 CsvTable ReadCsvTable(const std::string& path) {
-  CheckInputFile(path, "a CSV table");
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open the CSV table for reading");
+  return ParseCsvTable(ReadInputFile(path, "a CSV table"), path);
+}
+
+CsvTable ParseCsvTable(const std::string& text_in, const std::string& path) {
+  std::istringstream in(text_in);
   CsvTable t;
   t.source = path;
   std::string raw;
@@ -111,6 +113,7 @@ CsvTable ReadCsvTable(const std::string& path) {
         }
       }
       t.header = std::move(cells);
+      t.header_line = line;
       continue;
     }
     if (cells.size() != t.header.size()) {
@@ -178,32 +181,24 @@ Sample2D BilinearTable2D::Evaluate(double x, double y) const {
 
 BilinearTable2D ReadGridTable(const std::string& path, const std::string& row_axis,
                               const std::string& column_axis) {
-  // The header holds numbers, so it is read as a row: ReadCsvTable treats the
-  // first line as names, which are re-parsed here.
-  const CsvTable t = ReadCsvTable(path);
+  return GridTableOf(ReadCsvTable(path), row_axis, column_axis);
+}
+
+BilinearTable2D GridTableOf(const CsvTable& t, const std::string& row_axis,
+                            const std::string& column_axis) {
+  // The header holds numbers: ParseCsvTable read its cells as names, and
+  // they are parsed here.
+  const std::string& path = t.source;
   const std::string corner = row_axis + "\\" + column_axis;
   if (t.header.front() != corner) {
-    throw InputError(path, 0, ColumnField(0, t.header.front()),
+    throw InputError(path, t.header_line, ColumnField(0, t.header.front()),
                      fmt::format("the header's first cell must be '{}'", corner));
   }
   if (t.header.size() < 3) {
-    throw InputError(path, 0, "", fmt::format("expected at least two {} columns", column_axis));
+    throw InputError(path, t.header_line, "",
+                     fmt::format("expected at least two {} columns", column_axis));
   }
-  // The header's line: the first non-comment line, before the first row.
-  int header_line = 1;
-  {
-    std::ifstream in(path);
-    std::string raw;
-    int line = 0;
-    while (std::getline(in, raw)) {
-      ++line;
-      const std::string text = Trim(raw);
-      if (!text.empty() && text[0] != '#') {
-        header_line = line;
-        break;
-      }
-    }
-  }
+  const int header_line = t.header_line;
   std::vector<double> cols;
   for (std::size_t j = 1; j < t.header.size(); ++j) {
     cols.push_back(ParseCell(path, header_line, j, column_axis, t.header[j]));

@@ -18,7 +18,8 @@
 namespace corridor::models {
 
 struct CsvTable {
-  std::string source;                     // the file path
+  std::string source;                     // the file path (or where its text came from)
+  int header_line = 0;                    // 1-based line of the header
   std::vector<std::string> header;        // column names
   std::vector<std::vector<double>> rows;  // rows[i][j]: row i, column j
   std::vector<int> lines;                 // 1-based file line of each row
@@ -30,6 +31,9 @@ struct CsvTable {
 // column ("column 3 'alpha_deg'") for a missing or unreadable file, an empty
 // table, a ragged row, an empty, non-numeric or non-finite cell.
 CsvTable ReadCsvTable(const std::string& path);
+// Parses the text of a CSV table with ReadCsvTable's rules; `source` names it
+// in messages (the file it was read from, or where a stored copy came from).
+CsvTable ParseCsvTable(const std::string& text, const std::string& source);
 
 // Throws InputError naming the file, the row's line and the column unless
 // `values` (a column of `table`, in file order) increases strictly.
@@ -85,5 +89,8 @@ class BilinearTable2D {
 // non-increasing axis or anything ReadCsvTable rejects.
 BilinearTable2D ReadGridTable(const std::string& path, const std::string& row_axis,
                               const std::string& column_axis);
+// The same for a table already read (ParseCsvTable of a stored copy).
+BilinearTable2D GridTableOf(const CsvTable& table, const std::string& row_axis,
+                            const std::string& column_axis);
 
 }  // namespace corridor::models

@@ -47,7 +47,7 @@ TrialRecord Record(std::int64_t k) {
 // of each trial's frame (and the end of the file last).
 std::vector<std::size_t> WriteThreeRecords(const std::string& path) {
   std::vector<std::size_t> at;
-  JournalWriter w(path, JournalHeader{3, 3, "now", "cfg", "mis"});
+  JournalWriter w(path, JournalHeader{3, 3, "now", "cfg", "mis", {}});
   for (std::int64_t k = 0; k < 3; ++k) {
     at.push_back(static_cast<std::size_t>(w.size()));
     w.Write(FrameRecord(RecordKind::kTrial, EncodeRecord(Record(k))));
@@ -236,7 +236,12 @@ TEST(JournalIntegrity, ResumeAfterATornOrCorruptTailGivesTheUninterruptedStore) 
 TEST(Journal, HeaderAndRecordsReadBackAfterAnAppendingReopen) {
   ScratchDir dir("journal-reopen");
   const std::string path = dir / "c.journal";
-  const JournalHeader header{20261212, 4, "2026-12-17T05:00:00Z", "config text", "mission text"};
+  const JournalHeader header{20261212,
+                             4,
+                             "2026-12-17T05:00:00Z",
+                             "config text",
+                             "mission text",
+                             {{"../vehicles/cl.csv", "mach\\alpha_deg, 0\n"}, {"atm.csv", ""}}};
   std::uint64_t after_first = 0;
   {
     JournalWriter w(path, header);
@@ -261,6 +266,7 @@ TEST(Journal, HeaderAndRecordsReadBackAfterAnAppendingReopen) {
   EXPECT_EQ(r.header().created_utc, header.created_utc);
   EXPECT_EQ(r.header().config_yaml, header.config_yaml);
   EXPECT_EQ(r.header().mission_yaml, header.mission_yaml);
+  EXPECT_EQ(r.header().mission_files, header.mission_files);
   const auto first = r.Next();
   const auto second = r.Next();
   ASSERT_TRUE(first && second);
@@ -272,7 +278,7 @@ TEST(Journal, HeaderAndRecordsReadBackAfterAnAppendingReopen) {
 TEST(Journal, RefusesAJournalOfAnotherPayloadVersion) {
   ScratchDir dir("journal-version");
   const std::string path = dir / "old.journal";
-  std::string header = EncodeHeader(JournalHeader{1, 1, "t", "c", "m"});
+  std::string header = EncodeHeader(JournalHeader{1, 1, "t", "c", "m", {}});
   header[0] = static_cast<char>(header[0] - 1);  // the previous payload version
   testing::WriteFile(path, FrameRecord(RecordKind::kHeader, header));
   try {

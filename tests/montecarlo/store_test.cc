@@ -28,8 +28,9 @@ struct StoredCampaign {
   explicit StoredCampaign(const std::string& name) : dir(name) {
     config = LoadCampaign(WriteCampaign(dir, "c.yaml", CampaignText(3, "all")));
     records = {SampleRecord(0, 2, false), SampleRecord(1, 0, true), SampleRecord(2, 3, false)};
-    JournalWriter journal(JournalPath(store),
-                          JournalHeader{7, 3, "2026-12-17T00:00:00Z", config.text, "mission text"});
+    JournalWriter journal(
+        JournalPath(store),
+        JournalHeader{7, 3, "2026-12-17T00:00:00Z", config.text, "mission text", {}});
     for (const TrialRecord& r : records) {
       journal.Write(FrameRecord(RecordKind::kTrial, EncodeRecord(r)));
     }

@@ -2,11 +2,15 @@
 // messages for bad files, and the terminal metrics.
 #include "core/mission/mission.h"
 
+#include "core/models/table.h"
+
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 
 namespace corridor::mission {
 namespace {
@@ -272,6 +276,60 @@ TEST(Mission, AtmosphereTableAndExponentialTemperature) {
   const Mission e = ParseMission(ConfigNode::LoadString(expo, "m.yaml"), expo);
   EXPECT_NEAR(e.model.atmosphere->SpeedOfSound(0.0).speed_m_s,
               std::sqrt(1.4 * 287.053 * 9.81 * 7000.0 / 287.053), 1e-9);
+}
+
+// The data files a mission names are recorded by the names it gives them,
+// and a mission rebuilt from those copies alone (a store's /mission_files)
+// reads only the copies: the same model without the files, a changed copy
+// changes the model, a missing copy names the field.
+TEST(Mission, DataFilesAreRecordedAndAMissionRebuildsFromTheCopies) {
+  const Mission disk = LoadMission(kTablesPath);
+  ASSERT_EQ(disk.data_files.size(), 3u);
+  const std::string dir = std::string(CORRIDOR_SOURCE_DIR) + "/configs/missions/";
+  for (const char* name :
+       {"../vehicles/rlv/alpha.csv", "../vehicles/rlv/cl.csv", "../vehicles/rlv/cd.csv"}) {
+    ASSERT_EQ(disk.data_files.count(name), 1u) << name;
+    std::ifstream in(dir + name);
+    EXPECT_EQ(disk.data_files.at(name), std::string(std::istreambuf_iterator<char>(in), {}));
+  }
+  // Parsed from somewhere else (a store), the relative names resolve nowhere:
+  // without copies the files are looked for beside "store.h5:mission_yaml".
+  const ConfigNode root = ConfigNode::LoadString(disk.text, "/nonexistent/store.h5:mission_yaml");
+  EXPECT_THROW(ParseMission(root, disk.text), InputError);
+  const Mission copy = ParseMission(root, disk.text, &disk.data_files);
+  EXPECT_EQ(copy.data_files, disk.data_files);
+  for (double v = 400.0; v < 7500.0; v += 97.0) {
+    const models::AeroCoefficients a = disk.model.vehicle.aero.Evaluate(v, {300.0, 0.0});
+    const models::AeroCoefficients b = copy.model.vehicle.aero.Evaluate(v, {300.0, 0.0});
+    EXPECT_EQ(a.lift, b.lift) << v;
+    EXPECT_EQ(a.drag, b.drag) << v;
+  }
+  // The copies, not the disk: doubling every CL of the copy doubles CL.
+  std::map<std::string, std::string> changed = disk.data_files;
+  const std::string cl = changed.at("../vehicles/rlv/cl.csv");
+  const models::CsvTable t = models::ParseCsvTable(cl, "cl.csv");
+  std::string doubled = t.header[0];
+  for (std::size_t j = 1; j < t.header.size(); ++j) doubled += "," + t.header[j];
+  doubled += "\n";
+  for (const std::vector<double>& row : t.rows) {
+    doubled += fmt::format("{:.17g}", row[0]);
+    for (std::size_t j = 1; j < row.size(); ++j) doubled += fmt::format(",{:.17g}", 2.0 * row[j]);
+    doubled += "\n";
+  }
+  changed["../vehicles/rlv/cl.csv"] = doubled;
+  const Mission twice = ParseMission(root, disk.text, &changed);
+  EXPECT_NEAR(twice.model.vehicle.aero.Evaluate(3000.0, {300.0, 0.0}).lift,
+              2.0 * disk.model.vehicle.aero.Evaluate(3000.0, {300.0, 0.0}).lift, 1e-12);
+  changed.erase("../vehicles/rlv/cd.csv");
+  try {
+    ParseMission(root, disk.text, &changed);
+    ADD_FAILURE() << "a missing copy was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("drag_coefficient.table"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("../vehicles/rlv/cd.csv"), std::string::npos) << e.what();
+  }
+  // A mission without data files records none.
+  EXPECT_TRUE(LoadMission(kMissionPath).data_files.empty());
 }
 
 TEST(Mission, DispersibleQuantities) {
