@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -10,11 +11,11 @@
 #include "cli/flight_json.h"
 #include "cli/output.h"
 #include "core/common/error.h"
-#include "core/guidance/closed_loop.h"
 #include "core/guidance/mission_change.h"
+#include "core/guidance/open_loop.h"
+#include "core/guidance/registry.h"
 #include "core/io/trajectory_io.h"
 #include "core/mission/mission.h"
-#include "core/scp/verification.h"
 #include "dispersions/dispersion_set.h"
 #include "montecarlo/campaign.h"
 #include "montecarlo/record.h"
@@ -81,20 +82,38 @@ int RunSimulate(const SimulateArgs& args) {
   if (!args.mission_change.empty()) {
     change = guidance::NamedMissionChange(args.mission_change, m.target);
     if (!change) change = guidance::LoadMissionChange(args.mission_change, m);
-    if (args.guidance != "online") {
+    if (args.guidance == "open-loop" || args.guidance == "offline") {
       throw InputError("command line", 0, "--mission-change",
                        "a mission change needs --guidance online (offline and open-loop guidance "
                        "cannot retarget)");
     }
   }
-  const scp::ScpSettings optimizer =
-      m.optimizer ? scp::ParseScpSettings(*m.optimizer) : scp::ScpSettings{};
-  const guidance::ClosedLoopSettings loop =
-      m.guidance ? guidance::ParseClosedLoopSettings(*m.guidance, optimizer) : [&] {
-        guidance::ClosedLoopSettings s;
-        s.reference = optimizer;
-        return s;
-      }();
+  // The law through the registry: --guidance names it; closed-loop and
+  // plug-in laws take their settings from the mission's `guidance:` block
+  // (relative paths against the mission file), open loop flies --bank-deg or,
+  // without it, the optimized reference's bank history.
+  std::filesystem::path mission_dir = std::filesystem::path(args.mission_path).parent_path();
+  if (mission_dir.empty()) mission_dir = ".";
+  const guidance::GuidanceContext context{m, mission_dir.string()};
+  guidance::GuidanceSpec spec;
+  if (args.guidance == "open-loop") {
+    YAML::Node block(YAML::NodeType::Map);
+    block["mode"] = "open-loop";
+    if (m.guidance && m.guidance->Has("objective")) {
+      block["objective"] = m.guidance->GetString("objective");
+    }
+    spec = guidance::ParseGuidance("open-loop", ConfigNode(block, m.source, "guidance"), context);
+    auto open = std::make_shared<guidance::OpenLoopSettings>(
+        guidance::SettingsAs<guidance::OpenLoopSettings>(*spec.settings));
+    open->bank_deg = args.bank_deg;
+    spec.settings = std::move(open);
+  } else {
+    spec = guidance::ParseGuidance(
+        args.guidance,
+        m.guidance ? *m.guidance
+                   : ConfigNode(YAML::Node(YAML::NodeType::Map), m.source, "guidance"),
+        context);
+  }
   // Validates the path before the flight.
   OutputFile out(args.out_path, "--out",
                  {{args.mission_path, "the mission file"},
@@ -103,25 +122,12 @@ int RunSimulate(const SimulateArgs& args) {
   const dispersions::TrialInputs inputs = set.Sample(ParseSeed(args.seed), 0, 1);
   const guidance::TrialSetup setup = montecarlo::MakeTrialSetup(m, inputs, change);
 
-  auto model = std::make_shared<const models::EntryModel>(m.model);
-  std::unique_ptr<guidance::Guidance> law;
-  double optimize_s = 0.0;
-  if (args.guidance == "open-loop" && args.bank_deg) {
-    law = std::make_unique<guidance::OpenLoopGuidance>(
-        m, model, plant::BankCommand::Constant(*args.bank_deg));
-  } else {
-    // The nominal reference, optimized at the entry interface.
-    const auto t = std::chrono::steady_clock::now();
-    scp::NodeTrajectory reference = guidance::OptimizeReference(m, *model, loop.reference);
-    optimize_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-    if (args.guidance == "open-loop") {
-      law = std::make_unique<guidance::OpenLoopGuidance>(
-          m, model, scp::BankCommandOf(reference));
-    } else {
-      law = std::make_unique<guidance::ClosedLoopGuidance>(
-          m, model, loop, args.guidance == "online", std::move(reference));
-    }
-  }
+  // Building a closed-loop law optimizes its nominal reference at the entry
+  // interface; that time is reported as reference_optimization_s.
+  const auto t = std::chrono::steady_clock::now();
+  const std::unique_ptr<guidance::Guidance> law = guidance::MakeGuidance(spec, m);
+  const double optimize_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   const guidance::TrialOutcome outcome = law->Fly(setup);
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -192,7 +198,7 @@ void RegisterSimulate(CLI::App& app, Action& action) {
       "simulate", "Fly one entry trajectory through the CVODE plant and summarize it");
   cmd->add_option("mission", args->mission_path, "Mission file (YAML)")->required();
   cmd->add_option("--guidance", args->guidance, "Guidance mode")
-      ->check(CLI::IsMember({"open-loop", "offline", "online"}));
+      ->check(CLI::IsMember(guidance::LawNames()));
   cmd->add_option("--bank-deg", args->bank_deg, "Constant bank angle for open-loop flight (deg)");
   cmd->add_option(
       "--dispersion", args->dispersion,

@@ -1,6 +1,5 @@
 #include "montecarlo/campaign.h"
 
-#include "core/guidance/closed_loop.h"
 #include "core/guidance/mission_change.h"
 
 #include <fmt/format.h>
@@ -146,12 +145,8 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
 
   const ConfigNode g = root.Child("guidance");
   g.ExpectMap();
-  c.guidance_mode = g.GetEnum("mode", {"open-loop", "offline", "online"});
-  if (c.guidance_mode == "open-loop") {
-    g.ExpectOnly({"mode", "bank_deg"});
-    c.bank_deg = g.GetDoubleIn("bank_deg", -180.0, 180.0);
-  }
-  c.guidance_node = g;
+  c.guidance = guidance::ParseGuidance(g, {c.mission, base_dir});
+  c.guidance_mode = c.guidance.mode;
 
   c.trials = root.GetIntIn("trials", 1, kMaxTrials);
   const long long seed = root.GetInt("seed");
@@ -180,26 +175,7 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
 
 std::unique_ptr<guidance::Guidance> MakeGuidance(const CampaignConfig& config,
                                                  const mission::Mission& mission) {
-  if (config.guidance_mode == "open-loop") {
-    if (!config.bank_deg) {
-      throw InputError(config.source, 0, "guidance.bank_deg",
-                       "open-loop guidance needs a constant bank angle");
-    }
-    auto model = std::make_shared<const models::EntryModel>(mission.model);
-    return std::make_unique<guidance::OpenLoopGuidance>(
-        mission, std::move(model), plant::BankCommand::Constant(*config.bank_deg));
-  }
-  // Offline and online tracking: the reference is optimized once, here, with
-  // the nominal models and shared read-only by every trial.
-  const scp::ScpSettings base =
-      mission.optimizer ? scp::ParseScpSettings(*mission.optimizer) : scp::ScpSettings{};
-  const guidance::ClosedLoopSettings settings =
-      config.guidance_node ? guidance::ParseClosedLoopSettings(*config.guidance_node, base)
-                           : guidance::ClosedLoopSettings{};
-  auto model = std::make_shared<const models::EntryModel>(mission.model);
-  scp::NodeTrajectory reference = guidance::OptimizeReference(mission, *model, settings.reference);
-  return std::make_unique<guidance::ClosedLoopGuidance>(
-      mission, std::move(model), settings, config.guidance_mode == "online", std::move(reference));
+  return guidance::MakeGuidance(config.guidance, mission);
 }
 
 void BindMissionQuantities(dispersions::DispersionSet& set, const mission::Mission& mission,

@@ -14,6 +14,7 @@
 
 #include "core/common/config_node.h"
 #include "core/guidance/guidance.h"
+#include "core/guidance/registry.h"
 #include "core/mission/mission.h"
 #include "dispersions/dispersion_set.h"
 
@@ -50,11 +51,10 @@ struct CampaignConfig {
   std::string source;  // the campaign file (or "<store>:config_yaml" for a rerun)
   std::string text;    // the campaign file's text, verbatim
   mission::Mission mission;
-  // "open-loop", "offline" or "online", and the whole `guidance:` mapping,
-  // passed through to MakeGuidance for the mode's own settings.
+  // The registered law's name (guidance::LawNames()) and its typed settings,
+  // parsed once from the `guidance:` block.
   std::string guidance_mode;
-  std::optional<ConfigNode> guidance_node;
-  std::optional<double> bank_deg;  // open-loop: the constant bank angle
+  guidance::GuidanceSpec guidance;
   std::int64_t trials = 0;
   std::uint64_t seed = 0;
   dispersions::DispersionSet dispersions;
@@ -73,13 +73,15 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
                              const std::string& base_dir,
                              const std::optional<std::string>& mission_text = std::nullopt);
 
-// The guidance law of a campaign, built once and shared by every worker:
-// open-loop flies the constant `bank_deg`; offline and online first optimize
-// the reference with the nominal models (the mission's optimizer settings as
-// the guidance block amends them), which is why building one takes seconds.
-// This is the single place where a guidance mode is built. Throws InputError
-// for bad guidance settings, std::runtime_error when the reference cannot be
-// optimized. The returned object refers to `mission`, which must outlive it.
+// The guidance law of a campaign, built once and shared by every worker,
+// through the registry's factory (guidance::MakeGuidance) from the settings
+// parsed with the campaign: open-loop flies the constant `bank_deg`; offline
+// and online first optimize the reference with the nominal models (the
+// mission's optimizer settings as the guidance block amends them), which is
+// why building one takes seconds; a plug-in is loaded. Throws InputError for
+// a bad file the settings name (a plug-in library), std::runtime_error when
+// the reference cannot be optimized. The returned object refers to
+// `mission`, which must outlive it.
 std::unique_ptr<guidance::Guidance> MakeGuidance(const CampaignConfig& config,
                                                  const mission::Mission& mission);
 

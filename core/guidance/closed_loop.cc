@@ -101,8 +101,7 @@ ClosedLoopGuidance::ClosedLoopGuidance(const mission::Mission& mission,
                                        std::shared_ptr<const models::EntryModel> model,
                                        ClosedLoopSettings settings, bool online,
                                        scp::NodeTrajectory reference)
-    : mission_(mission),
-      model_(std::move(model)),
+    : Guidance(mission, std::move(model)),
       settings_(std::move(settings)),
       online_(online),
       reference_(std::move(reference)) {
@@ -115,21 +114,15 @@ ClosedLoopGuidance::ClosedLoopGuidance(const mission::Mission& mission,
   settings_.Validate();
 }
 
-namespace {
-
-// The navigated 7-state: the true state plus the cycle's knowledge error (the
-// bank is the actuator's own, known exactly).
-models::Vector7 Navigated(const plant::FlightState& truth, const StateError& e,
-                          const models::Scaling& s) {
-  plant::FlightState n = truth;
-  n.altitude_m += e[0];
-  n.longitude_deg += e[1];
-  n.latitude_deg += e[2];
-  n.speed_m_s += e[3];
-  n.flight_path_deg += e[4];
-  n.heading_deg += e[5];
-  return n.ToScaled(s);
+CycleSchedule ClosedLoopGuidance::Schedule(const TrialSetup& /*setup*/) const {
+  // The horizon ends at the reference's end: the mission's flight time, or
+  // the optimized one of a free-final-time reference (issue 18).
+  const double tf =
+      mission().free_final_time() ? reference_.time_s.back() : mission().flight_time_s;
+  return {settings_.cycles, tf};
 }
+
+namespace {
 
 // The solver iterations summed over an SCP run, and its last subproblem's
 // status.
@@ -142,208 +135,199 @@ std::string StatusOf(const scp::ScpResult& r) {
   return r.history.empty() ? std::string("none") : r.history.back().solver_status;
 }
 
-// True when the flight ended at the mission's terminal event (free final
-// time, issue 18): a normal end, even before the last guidance cycle.
-bool EndedAtTerminalEvent(const plant::FlightSummary& s) {
-  return s.termination == plant::Termination::kTerminalAltitude ||
-         s.termination == plant::Termination::kTerminalSpeed ||
-         s.termination == plant::Termination::kTerminalEnergy;
+// One trial of offline or online tracking: the reference it tracks (online:
+// updated every cycle), the last good command and the last good plan.
+class ClosedLoopTrial final : public TrialLaw {
+ public:
+  ClosedLoopTrial(const models::EntryModel& model, const mission::Limits& limits,
+                  const ClosedLoopSettings& settings, bool online,
+                  const scp::NodeTrajectory& reference)
+      : model_(model),
+        limits_(limits),
+        settings_(settings),
+        online_(online),
+        reference_(reference),
+        command_(scp::BankCommandOf(reference)) {}
+
+  CycleOutput Cycle(const CycleInput& in) override;
+
+ private:
+  const models::EntryModel& model_;
+  const mission::Limits& limits_;
+  const ClosedLoopSettings& settings_;
+  const bool online_;
+  scp::NodeTrajectory reference_;  // the reference in force
+  plant::BankCommand command_;     // the last good command
+  scp::NodeTrajectory last_plan_;  // the last good tracking plan
+};
+
+CycleOutput ClosedLoopTrial::Cycle(const CycleInput& in) {
+  const models::EntryModel& model = model_;
+  const int k = in.cycle;
+  const double tk = in.time_s;
+  const double tf = in.final_time_s;
+  const scp::Discretization discretization = settings_.reference.discretization;
+  const models::Vector7 x_nav = in.navigated.ToScaled(model.scaling());
+  const int intervals = settings_.intervals_per_cycle * (in.cycles - k);
+  CycleOutput out;
+  SolverUse& use = out.solver;
+  CycleRecord rec;
+  rec.cycle = k;
+  rec.time_s = tk;
+  // The per-cycle reference problem of online guidance: from the current
+  // state to the (current) target over the remaining horizon.
+  scp::ScpProblem problem;
+  problem.initial_state = x_nav;
+  problem.initial_time_s = tk;
+  problem.final_time_s = tf;
+  problem.target = in.target;
+  problem.limits = limits_;
+  scp::ScpSettings rs = settings_.reference;
+  rs.intervals = intervals;
+  rs.initial_guess_bank_deg.reset();
+  // One SCP iteration (one reference SOCP) from `guess`.
+  auto one_iteration = [&model, &rs](const scp::ScpProblem& p, const scp::NodeTrajectory& guess) {
+    scp::ScpOptimizer optimizer(model, p, rs);
+    optimizer.Start(&guess);
+    optimizer.Step();
+    return optimizer.Result();
+  };
+  if (online_) {
+    // One reference SOCP, linearized about the previous reference.
+    scp::NodeTrajectory guess = Resample(reference_, tk, tf, intervals, discretization);
+    guess.x.front() = x_nav;
+    scp::ScpResult r = one_iteration(problem, guess);
+    ++use.calls;
+    rec.reference_iterations = IterationsOf(r);
+    rec.reference_status = StatusOf(r);
+    // An infeasible exact problem (the target or a limit is out of the
+    // linearization's reach from the current state, typically in the
+    // last cycles) is retried elastic: the best reference toward the
+    // target within the limits, recorded as "elastic_<status>".
+    if (r.status == scp::ScpStatus::kSolverFailure && settings_.reference_elastic_weight > 0.0) {
+      scp::ScpProblem elastic_problem = problem;
+      elastic_problem.elastic_weight = settings_.reference_elastic_weight;
+      scp::ScpResult elastic = one_iteration(elastic_problem, guess);
+      ++use.calls;
+      rec.reference_iterations += IterationsOf(elastic);
+      rec.reference_status = "elastic_" + StatusOf(elastic);
+      elastic.solver_time_s += r.solver_time_s;  // both solves count
+      if (elastic.status != scp::ScpStatus::kSolverFailure) {
+        r = std::move(elastic);
+      } else {
+        r.solver_time_s = elastic.solver_time_s;
+      }
+    }
+    rec.reference_solve_s = r.solver_time_s;
+    use.time_total_s += r.solver_time_s;
+    use.time_max_s = std::max(use.time_max_s, r.solver_time_s);
+    if (r.status != scp::ScpStatus::kSolverFailure && r.trajectory.size() == guess.size()) {
+      reference_ = r.trajectory;
+    } else {
+      ++use.failures;
+      rec.fallback = true;
+    }
+  }
+  const scp::NodeTrajectory grid = Resample(reference_, tk, tf, intervals, discretization);
+  std::optional<scp::NodeTrajectory> about;
+  if (!online_ && settings_.linearize_about_plan && last_plan_.size() >= 2) {
+    about = Resample(last_plan_, tk, tf, intervals, discretization);
+  }
+  TrackingResult tr =
+      SolveTracking(model, grid, x_nav, limits_, settings_.tracking, about ? &*about : nullptr);
+  ++use.calls;
+  rec.tracking_solve_s = tr.solve_time_s;
+  rec.tracking_iterations = tr.iterations;
+  use.time_total_s += tr.solve_time_s;
+  use.time_max_s = std::max(use.time_max_s, tr.solve_time_s);
+  // Online re-plan after a failed tracking QCQP (see
+  // ClosedLoopSettings::recovery_iterations): an elastic reference SCP
+  // from the nominal flight under the reference's bank history, then the
+  // tracking QCQP about it. The cycle's times and iterations include both
+  // attempts; its statuses are the re-plan's.
+  if (online_ && !tr.usable && settings_.recovery_iterations > 0) {
+    scp::ScpProblem recovery_problem = problem;
+    recovery_problem.elastic_weight = settings_.reference_elastic_weight;
+    scp::ScpSettings recovery_settings = rs;
+    recovery_settings.max_iterations = settings_.recovery_iterations;
+    const scp::NodeTrajectory flown =
+        scp::FlyOnGrid(model, recovery_problem, intervals, scp::BankCommandOf(grid));
+    const scp::ScpResult r = scp::Optimize(model, recovery_problem, recovery_settings, &flown);
+    use.calls += std::max(1, r.iterations);
+    rec.reference_iterations += IterationsOf(r);
+    rec.reference_status = "recovery_" + StatusOf(r);
+    rec.reference_solve_s += r.solver_time_s;
+    use.time_total_s += r.solver_time_s;
+    use.time_max_s = std::max(use.time_max_s, r.solver_time_s);
+    if (r.status != scp::ScpStatus::kSolverFailure && r.trajectory.size() == grid.size()) {
+      const scp::NodeTrajectory replanned =
+          Resample(r.trajectory, tk, tf, intervals, discretization);
+      TrackingResult retry = SolveTracking(model, replanned, x_nav, limits_, settings_.tracking);
+      ++use.calls;
+      rec.tracking_solve_s += retry.solve_time_s;
+      rec.tracking_iterations += retry.iterations;
+      use.time_total_s += retry.solve_time_s;
+      use.time_max_s = std::max(use.time_max_s, retry.solve_time_s);
+      tr.status = retry.status;
+      if (retry.usable) {
+        tr = std::move(retry);
+        reference_ = r.trajectory;
+        if (rec.fallback) {  // the cycle's first reference had failed
+          rec.fallback = false;
+          --use.failures;
+        }
+      }
+    }
+  }
+  rec.tracking_status = socp::ToString(tr.status);
+  if (tr.usable) {
+    command_ = scp::BankCommandOf(tr.plan);
+    last_plan_ = tr.plan;
+  } else {
+    ++use.failures;
+    rec.fallback = true;
+  }
+  out.command = command_;
+  out.record = std::move(rec);
+  return out;
 }
 
 }  // namespace
 
-TrialOutcome ClosedLoopGuidance::Fly(const TrialSetup& setup) const {
-  const auto start = std::chrono::steady_clock::now();
-  TrialOutcome out;
-  mission::Mission flown_mission = mission_;  // its target may change in flight
-  try {
-    const models::EntryModel& model = *model_;
-    const models::Scaling& s = model.scaling();
-    plant::Plant plant(model, setup.environment, mission_.plant);
-    plant.Start(setup.initial_state);
-    const double t0 = setup.initial_state.time_s;
-    // The horizon ends at the reference's end: the mission's flight time, or
-    // the optimized one of a free-final-time reference (issue 18).
-    const double tf =
-        mission_.free_final_time() ? reference_.time_s.back() : mission_.flight_time_s;
-    const double cycle_s = (tf - t0) / settings_.cycles;
-    const scp::Discretization discretization = settings_.reference.discretization;
-    scp::NodeTrajectory reference = reference_;
-    plant::BankCommand command = scp::BankCommandOf(reference);  // the last good command
-    scp::NodeTrajectory last_plan;                               // the last good tracking plan
-    bool changed = false;
-    for (int k = 0; k < settings_.cycles; ++k) {
-      const double tk = t0 + k * cycle_s;
-      const double tk1 = k + 1 == settings_.cycles ? tf : t0 + (k + 1) * cycle_s;
-      if (setup.mission_change && !changed && tk >= setup.mission_change->time_s - 1e-9) {
-        flown_mission.target = setup.mission_change->target;
-        changed = true;
-      }
-      const StateError err = setup.navigation_error ? setup.navigation_error(k) : StateError{};
-      const models::Vector7 x_nav = Navigated(plant.state(), err, s);
-      const int intervals = settings_.intervals_per_cycle * (settings_.cycles - k);
-      CycleRecord rec;
-      rec.cycle = k;
-      rec.time_s = tk;
-      // The per-cycle reference problem of online guidance: from the current
-      // state to the (current) target over the remaining horizon.
-      scp::ScpProblem problem;
-      problem.initial_state = x_nav;
-      problem.initial_time_s = tk;
-      problem.final_time_s = tf;
-      problem.target = flown_mission.target;
-      problem.limits = mission_.limits;
-      scp::ScpSettings rs = settings_.reference;
-      rs.intervals = intervals;
-      rs.initial_guess_bank_deg.reset();
-      // One SCP iteration (one reference SOCP) from `guess`.
-      auto one_iteration = [&model, &rs](const scp::ScpProblem& p,
-                                         const scp::NodeTrajectory& guess) {
-        scp::ScpOptimizer optimizer(model, p, rs);
-        optimizer.Start(&guess);
-        optimizer.Step();
-        return optimizer.Result();
-      };
-      if (online_) {
-        // One reference SOCP, linearized about the previous reference.
-        scp::NodeTrajectory guess = Resample(reference, tk, tf, intervals, discretization);
-        guess.x.front() = x_nav;
-        scp::ScpResult r = one_iteration(problem, guess);
-        ++out.solver_calls;
-        rec.reference_iterations = IterationsOf(r);
-        rec.reference_status = StatusOf(r);
-        // An infeasible exact problem (the target or a limit is out of the
-        // linearization's reach from the current state, typically in the
-        // last cycles) is retried elastic: the best reference toward the
-        // target within the limits, recorded as "elastic_<status>".
-        if (r.status == scp::ScpStatus::kSolverFailure &&
-            settings_.reference_elastic_weight > 0.0) {
-          scp::ScpProblem elastic_problem = problem;
-          elastic_problem.elastic_weight = settings_.reference_elastic_weight;
-          scp::ScpResult elastic = one_iteration(elastic_problem, guess);
-          ++out.solver_calls;
-          rec.reference_iterations += IterationsOf(elastic);
-          rec.reference_status = "elastic_" + StatusOf(elastic);
-          elastic.solver_time_s += r.solver_time_s;  // both solves count
-          if (elastic.status != scp::ScpStatus::kSolverFailure) {
-            r = std::move(elastic);
-          } else {
-            r.solver_time_s = elastic.solver_time_s;
-          }
-        }
-        rec.reference_solve_s = r.solver_time_s;
-        out.solver_time_total_s += r.solver_time_s;
-        out.solver_time_max_s = std::max(out.solver_time_max_s, r.solver_time_s);
-        if (r.status != scp::ScpStatus::kSolverFailure && r.trajectory.size() == guess.size()) {
-          reference = r.trajectory;
-        } else {
-          ++out.solver_failures;
-          rec.fallback = true;
-        }
-      }
-      const scp::NodeTrajectory grid = Resample(reference, tk, tf, intervals, discretization);
-      std::optional<scp::NodeTrajectory> about;
-      if (!online_ && settings_.linearize_about_plan && last_plan.size() >= 2) {
-        about = Resample(last_plan, tk, tf, intervals, discretization);
-      }
-      TrackingResult tr = SolveTracking(model, grid, x_nav, mission_.limits, settings_.tracking,
-                                        about ? &*about : nullptr);
-      ++out.solver_calls;
-      rec.tracking_solve_s = tr.solve_time_s;
-      rec.tracking_iterations = tr.iterations;
-      out.solver_time_total_s += tr.solve_time_s;
-      out.solver_time_max_s = std::max(out.solver_time_max_s, tr.solve_time_s);
-      // Online re-plan after a failed tracking QCQP (see
-      // ClosedLoopSettings::recovery_iterations): an elastic reference SCP
-      // from the nominal flight under the reference's bank history, then the
-      // tracking QCQP about it. The cycle's times and iterations include both
-      // attempts; its statuses are the re-plan's.
-      if (online_ && !tr.usable && settings_.recovery_iterations > 0) {
-        scp::ScpProblem recovery_problem = problem;
-        recovery_problem.elastic_weight = settings_.reference_elastic_weight;
-        scp::ScpSettings recovery_settings = rs;
-        recovery_settings.max_iterations = settings_.recovery_iterations;
-        const scp::NodeTrajectory flown =
-            scp::FlyOnGrid(model, recovery_problem, intervals, scp::BankCommandOf(grid));
-        const scp::ScpResult r = scp::Optimize(model, recovery_problem, recovery_settings, &flown);
-        out.solver_calls += std::max(1, r.iterations);
-        rec.reference_iterations += IterationsOf(r);
-        rec.reference_status = "recovery_" + StatusOf(r);
-        rec.reference_solve_s += r.solver_time_s;
-        out.solver_time_total_s += r.solver_time_s;
-        out.solver_time_max_s = std::max(out.solver_time_max_s, r.solver_time_s);
-        if (r.status != scp::ScpStatus::kSolverFailure && r.trajectory.size() == grid.size()) {
-          const scp::NodeTrajectory replanned =
-              Resample(r.trajectory, tk, tf, intervals, discretization);
-          TrackingResult retry =
-              SolveTracking(model, replanned, x_nav, mission_.limits, settings_.tracking);
-          ++out.solver_calls;
-          rec.tracking_solve_s += retry.solve_time_s;
-          rec.tracking_iterations += retry.iterations;
-          out.solver_time_total_s += retry.solve_time_s;
-          out.solver_time_max_s = std::max(out.solver_time_max_s, retry.solve_time_s);
-          tr.status = retry.status;
-          if (retry.usable) {
-            tr = std::move(retry);
-            reference = r.trajectory;
-            if (rec.fallback) {  // the cycle's first reference had failed
-              rec.fallback = false;
-              --out.solver_failures;
-            }
-          }
-        }
-      }
-      rec.tracking_status = socp::ToString(tr.status);
-      if (tr.usable) {
-        command = scp::BankCommandOf(tr.plan);
-        last_plan = tr.plan;
-      } else {
-        ++out.solver_failures;
-        rec.fallback = true;
-      }
-      out.cycles.push_back(rec);
-      // The last cycle flies on to the plant's end time: the reference's end
-      // or, with a terminal event, its safeguard (the event ends it first).
-      const bool last = k + 1 == settings_.cycles;
-      const plant::Termination term =
-          plant.Advance(last ? std::max(tk1, mission_.PlantEndTime_s()) : tk1, command, last);
-      if (term == plant::Termination::kFailed) break;
-      if (plant.finished()) break;
-    }
-    const plant::FlightSummary summary = plant.Summary();
-    out.report = mission::Evaluate(flown_mission, summary);
-    out.trajectory = plant.trajectory();
-    out.lift_up = FlyLiftUp(mission_, flown_mission.target, model, setup);
-    // A completed flight is a trial outcome even when some cycles fell back
-    // to the last good command: the fallbacks are counted in solver_failures
-    // and flagged per cycle, and the flight's margins speak for themselves.
-    if (!summary.ok()) {
-      out.status = TrialStatus::kIntegratorFailure;
-      out.failure_reason = summary.message;
-    } else if (out.cycles.empty() ||
-               out.cycles.size() < static_cast<std::size_t>(settings_.cycles)) {
-      if (summary.termination != plant::Termination::kFinalTime && !EndedAtTerminalEvent(summary)) {
-        out.status = TrialStatus::kGuidanceFailure;
-        out.failure_reason =
-            fmt::format("the flight ended early ({}) at t = {:.1f} s",
-                        plant::ToString(summary.termination), summary.final_state.time_s);
-      }
-    }
-    // A flight whose every cycle fell back was never guided: not ok.
-    if (out.status == TrialStatus::kOk && !out.cycles.empty() &&
-        std::all_of(out.cycles.begin(), out.cycles.end(),
-                    [](const CycleRecord& c) { return c.fallback; })) {
-      out.status = TrialStatus::kGuidanceFailure;
-      out.failure_reason =
-          fmt::format("every one of the {} guidance cycles fell back (no usable guidance solution)",
-                      out.cycles.size());
-    }
-  } catch (const std::exception& e) {
-    out.status = TrialStatus::kException;
-    out.failure_reason = e.what();
-  }
-  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return out;
+std::unique_ptr<TrialLaw> ClosedLoopGuidance::Start(const TrialSetup& /*setup*/) const {
+  return std::make_unique<ClosedLoopTrial>(model(), mission().limits, settings_, online_,
+                                           reference_);
 }
+
+namespace {
+
+LawRegistration ClosedLoopLaw(bool online) {
+  LawRegistration r;
+  r.mode = online ? "online" : "offline";
+  r.parse = [](const ConfigNode& block, const GuidanceContext& context) {
+    const scp::ScpSettings base = context.mission.optimizer
+                                      ? scp::ParseScpSettings(*context.mission.optimizer)
+                                      : scp::ScpSettings{};
+    auto s = std::make_shared<ClosedLoopLawSettings>();
+    s->loop = ParseClosedLoopSettings(block, base);
+    return std::shared_ptr<const LawSettings>(std::move(s));
+  };
+  // The reference is optimized once, here, with the nominal models and
+  // shared read-only by every trial.
+  r.make = [online](const LawSettings& settings,
+                    const mission::Mission& mission) -> std::unique_ptr<Guidance> {
+    const ClosedLoopSettings& loop = SettingsAs<ClosedLoopLawSettings>(settings).loop;
+    auto model = std::make_shared<const models::EntryModel>(mission.model);
+    scp::NodeTrajectory reference = OptimizeReference(mission, *model, loop.reference);
+    return std::make_unique<ClosedLoopGuidance>(mission, std::move(model), loop, online,
+                                                std::move(reference));
+  };
+  return r;
+}
+
+}  // namespace
+
+LawRegistration OfflineLaw() { return ClosedLoopLaw(false); }
+LawRegistration OnlineLaw() { return ClosedLoopLaw(true); }
 
 }  // namespace corridor::guidance

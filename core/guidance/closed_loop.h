@@ -21,6 +21,8 @@
 #include <memory>
 
 #include "core/guidance/guidance.h"
+#include "core/guidance/open_loop.h"
+#include "core/guidance/registry.h"
 #include "core/guidance/tracking.h"
 #include "core/scp/scp.h"
 
@@ -66,6 +68,12 @@ struct ClosedLoopSettings {
 // weights, error tolerance, objective). Unknown keys throw InputError.
 ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::ScpSettings& base);
 
+// The typed settings of the `offline` and `online` laws: the block parsed by
+// ParseClosedLoopSettings over the mission's optimizer settings.
+struct ClosedLoopLawSettings final : LawSettings {
+  ClosedLoopSettings loop;
+};
+
 class ClosedLoopGuidance final : public Guidance {
  public:
   // `reference` is the trajectory optimized at the entry interface with the
@@ -74,12 +82,12 @@ class ClosedLoopGuidance final : public Guidance {
                      std::shared_ptr<const models::EntryModel> model, ClosedLoopSettings settings,
                      bool online, scp::NodeTrajectory reference);
   std::string Name() const override { return online_ ? "online" : "offline"; }
-  TrialOutcome Fly(const TrialSetup& setup) const override;
+  // settings.cycles cycles to the reference's end.
+  CycleSchedule Schedule(const TrialSetup& setup) const override;
+  std::unique_ptr<TrialLaw> Start(const TrialSetup& setup) const override;
   const scp::NodeTrajectory& reference() const { return reference_; }
 
  private:
-  const mission::Mission& mission_;
-  std::shared_ptr<const models::EntryModel> model_;
   ClosedLoopSettings settings_;
   bool online_;
   scp::NodeTrajectory reference_;

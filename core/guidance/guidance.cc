@@ -1,8 +1,5 @@
 #include "core/guidance/guidance.h"
 
-#include <chrono>
-#include <exception>
-
 namespace corridor::guidance {
 
 const char* ToString(TrialStatus status) {
@@ -38,32 +35,6 @@ LiftUpBounds FlyLiftUp(const mission::Mission& mission, const mission::Target& t
       mission::GreatCircleDistance_m(radius_m, entry.longitude_deg, entry.latitude_deg,
                                      target.longitude_deg, target.latitude_deg);
   return b;
-}
-
-OpenLoopGuidance::OpenLoopGuidance(const mission::Mission& mission,
-                                   std::shared_ptr<const models::EntryModel> model,
-                                   plant::BankCommand command)
-    : mission_(mission), model_(std::move(model)), command_(std::move(command)) {}
-
-TrialOutcome OpenLoopGuidance::Fly(const TrialSetup& setup) const {
-  const auto start = std::chrono::steady_clock::now();
-  TrialOutcome out;
-  try {
-    const plant::FlightSummary flight =
-        plant::Fly(*model_, setup.environment, mission_.plant, setup.initial_state, command_,
-                   mission_.PlantEndTime_s(), &out.trajectory);
-    out.report = mission::Evaluate(mission_, flight);
-    if (!flight.ok()) {
-      out.status = TrialStatus::kIntegratorFailure;
-      out.failure_reason = flight.message;
-    }
-    out.lift_up = FlyLiftUp(mission_, mission_.target, *model_, setup);
-  } catch (const std::exception& e) {
-    out.status = TrialStatus::kException;
-    out.failure_reason = e.what();
-  }
-  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return out;
 }
 
 }  // namespace corridor::guidance

@@ -1,18 +1,28 @@
 #pragma once
 // The interface between guidance laws and the Monte Carlo runner.
 //
-// A Guidance flies one dispersed trial end to end: it owns the closed loop
-// (guidance cycles, the plant) and returns a TrialOutcome. Implementations are
-// immutable after construction and Fly() is const and thread-safe: a campaign
-// shares one instance between all worker threads (each call builds its own
-// plant and solver workspaces). Fly() never throws for numerical trouble: a
-// solver or integrator failure is recorded in the outcome's status.
+// A guidance law is a Guidance: shared, immutable after construction, it
+// creates one TrialLaw per trial (Start), and the one trial loop (Fly, in
+// trial_loop.cc) flies that trial: it owns the plant, the guidance cycles,
+// the navigation error, the mission change, the terminal events, the
+// evaluation, the lift-up bounds, the timing and the turning of exceptions
+// into recorded trial failures. Each cycle the loop hands the TrialLaw the
+// navigated state, the time and the target in force, and flies the bank
+// command history it returns until the next cycle. Fly() is const and
+// thread-safe: a campaign shares one Guidance between all worker threads
+// (each trial builds its own plant and TrialLaw). Fly() never throws for
+// numerical trouble: a solver or integrator failure is recorded in the
+// outcome's status.
+//
+// The laws are registered by name in registry.cc (docs/plugins.md shows how
+// to add one).
 
 #include <array>
 #include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -94,27 +104,87 @@ struct TrialOutcome {
   LiftUpBounds lift_up;  // NaN when the trial did not get that far
 };
 
+// What the trial loop gives a law at the start of guidance cycle k.
+struct CycleInput {
+  int cycle = 0;              // k, 0-based
+  int cycles = 1;             // the number of cycles of the trial
+  double time_s = 0.0;        // t_k, the cycle's start
+  double end_time_s = 0.0;    // t_k+1 (the last cycle: the horizon's end)
+  double final_time_s = 0.0;  // the horizon's end tf
+  // The true state plus the cycle's navigation error; its bank_deg is the
+  // actuator's own, known exactly.
+  plant::FlightState navigated;
+  mission::Target target;  // the target in force (after a mission change)
+};
+
+// The solver work of one cycle, summed into the trial's outcome.
+struct SolverUse {
+  int calls = 0;
+  int failures = 0;  // net: a failure recovered within the cycle counts 0
+  double time_total_s = 0.0;
+  double time_max_s = 0.0;  // the longest single solve
+  void AddSolve(double seconds);
+};
+
+// What a law returns for one cycle.
+struct CycleOutput {
+  // The bank command flown from t_k until the next cycle (the last cycle:
+  // until the flight ends). A law that falls back returns its last good one.
+  plant::BankCommand command;
+  // The cycle's record for /cycles; laws without cycle records (open loop)
+  // leave it empty.
+  std::optional<CycleRecord> record;
+  SolverUse solver;
+};
+
+// Thrown by a TrialLaw when it cannot produce a command (a plug-in that
+// returned an error, for example). The trial loop stops the flight there and
+// records the trial as a guidance failure with this message; any other
+// exception is recorded as kException.
+class LawFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The per-trial state of a law, created by Guidance::Start for one trial and
+// used by one thread.
+class TrialLaw {
+ public:
+  virtual ~TrialLaw() = default;
+  virtual CycleOutput Cycle(const CycleInput& input) = 0;
+};
+
+// The cycles of a trial: `cycles` equal cycles over [t0, final_time_s].
+struct CycleSchedule {
+  int cycles = 1;
+  double final_time_s = 0.0;
+};
+
 class Guidance {
  public:
   virtual ~Guidance() = default;
-  // "open-loop", "offline" or "online".
+  // The law's registered name ("open-loop", "offline", "online", "plugin").
   virtual std::string Name() const = 0;
-  virtual TrialOutcome Fly(const TrialSetup& setup) const = 0;
-};
+  // The cycles of the trial `setup`.
+  virtual CycleSchedule Schedule(const TrialSetup& setup) const = 0;
+  // A fresh per-trial law. May throw (recorded as the trial's failure).
+  virtual std::unique_ptr<TrialLaw> Start(const TrialSetup& setup) const = 0;
+  // False for laws that do not see a mission change: the trial is then
+  // flown and evaluated against the mission's own target.
+  virtual bool FollowsMissionChange() const { return true; }
 
-// Open loop: a fixed bank command (a constant, or a reference's bank history)
-// flown without feedback.
-class OpenLoopGuidance final : public Guidance {
- public:
-  OpenLoopGuidance(const mission::Mission& mission, std::shared_ptr<const models::EntryModel> model,
-                   plant::BankCommand command);
-  std::string Name() const override { return "open-loop"; }
-  TrialOutcome Fly(const TrialSetup& setup) const override;
+  // The trial loop (trial_loop.cc): flies one trial under this law.
+  TrialOutcome Fly(const TrialSetup& setup) const;
+
+  const mission::Mission& mission() const { return mission_; }
+  const models::EntryModel& model() const { return *model_; }
+
+ protected:
+  Guidance(const mission::Mission& mission, std::shared_ptr<const models::EntryModel> model);
 
  private:
   const mission::Mission& mission_;
   std::shared_ptr<const models::EntryModel> model_;
-  plant::BankCommand command_;
 };
 
 }  // namespace corridor::guidance

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/common/error.h"
+#include "core/guidance/open_loop.h"
 #include "tests/montecarlo/test_util.h"
 
 namespace corridor::montecarlo {
@@ -21,8 +22,9 @@ TEST(Campaign, ShippedQuickCampaignParses) {
   const CampaignConfig c =
       LoadCampaign(std::string(CORRIDOR_SOURCE_DIR) + "/configs/campaigns/quick.yaml");
   EXPECT_EQ(c.guidance_mode, "open-loop");
-  ASSERT_TRUE(c.bank_deg.has_value());
-  EXPECT_DOUBLE_EQ(*c.bank_deg, 40.0);
+  const auto& open = guidance::SettingsAs<guidance::OpenLoopSettings>(*c.guidance.settings);
+  ASSERT_TRUE(open.bank_deg.has_value());
+  EXPECT_DOUBLE_EQ(*open.bank_deg, 40.0);
   EXPECT_GE(c.trials, 50);
   EXPECT_LE(c.trials, 200);
   EXPECT_EQ(c.mission.name, "rlv-entry");
@@ -165,11 +167,10 @@ TEST(Campaign, ClosedLoopGuidanceSettingsAreValidated) {
   ScratchDir dir("mode");
   std::string text = CampaignText(10);
   text.replace(text.find("{mode: open-loop, bank_deg: 40}"), 31, "{mode: offline, cycles: 0}");
-  const CampaignConfig c = LoadCampaign(WriteCampaign(dir, "c.yaml", text));
-  EXPECT_EQ(c.guidance_mode, "offline");
-  // The guidance block is checked before the reference is optimized.
+  // The guidance block is parsed into typed settings with the campaign file,
+  // before any reference is optimized.
   try {
-    MakeGuidance(c, c.mission);
+    LoadCampaign(WriteCampaign(dir, "c.yaml", text));
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(e.field().find("cycles"), std::string::npos) << e.what();

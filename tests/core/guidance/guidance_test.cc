@@ -2,6 +2,8 @@
 // bounds recorded with every trial.
 #include "core/guidance/guidance.h"
 
+#include "core/guidance/open_loop.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
