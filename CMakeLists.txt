@@ -42,7 +42,17 @@ corridor_add_library(corridor_solver core/solver
 corridor_add_library(corridor_h5 core/h5 PUBLIC_DEPS corridor_common PRIVATE_DEPS Corridor::HDF5)
 corridor_add_library(corridor_io core/io PUBLIC_DEPS corridor_plant corridor_h5)
 corridor_add_library(corridor_scp core/scp PUBLIC_DEPS corridor_mission corridor_solver)
-corridor_add_library(corridor_guidance core/guidance PUBLIC_DEPS corridor_scp)
+# The plug-in interface headers (include/corridor), installed with the
+# package as Corridor::guidance_plugin (docs/plugins.md).
+add_library(corridor_guidance_plugin INTERFACE)
+add_library(Corridor::guidance_plugin ALIAS corridor_guidance_plugin)
+set_target_properties(corridor_guidance_plugin PROPERTIES EXPORT_NAME guidance_plugin)
+target_include_directories(corridor_guidance_plugin INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_compile_features(corridor_guidance_plugin INTERFACE cxx_std_17)
+corridor_add_library(corridor_guidance core/guidance
+  PUBLIC_DEPS corridor_scp
+  PRIVATE_DEPS corridor_guidance_plugin nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 add_library(corridor_core INTERFACE)
 target_link_libraries(corridor_core INTERFACE
@@ -69,6 +79,12 @@ add_executable(corridor ${CORRIDOR_CLI_SOURCES})
 target_link_libraries(corridor PRIVATE corridor_core corridor_montecarlo corridor_reports
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 corridor_apply_warnings(corridor)
+
+# The example guidance plug-in (docs/plugins.md), built into build/plugins/
+# where configs/campaigns/table6-1-fnpeg.yaml finds it.
+add_subdirectory(examples/plugins/fnpeg)
+set_target_properties(corridor_fnpeg PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
+corridor_apply_warnings(corridor_fnpeg)
 
 # ---------------------------------------------------------------------------
 # Tests and benchmarks mirror the source tree.

@@ -12,3 +12,24 @@ corridor_add_test_dir(test_dispersions tests/dispersions corridor_dispersions)
 corridor_add_test_dir(test_montecarlo tests/montecarlo corridor_montecarlo)
 corridor_add_test_dir(test_reports tests/reports corridor_reports)
 corridor_add_test_dir(test_cli tests/cli corridor_core corridor_reports nlohmann_json::nlohmann_json)
+
+# Guidance plug-ins for the tests of core/guidance/plugin_law.cc: a working
+# one (C++, through the shim) and two broken ones (C), built into
+# build/plugins/ beside the example (tests find them next to CORRIDOR_BINARY).
+add_library(corridor_test_plugin MODULE core/guidance/plugins/test_law.cc)
+target_link_libraries(corridor_test_plugin PRIVATE Corridor::guidance_plugin
+  nlohmann_json::nlohmann_json)
+corridor_apply_warnings(corridor_test_plugin)
+set(CORRIDOR_TEST_PLUGINS corridor_test_plugin)
+foreach(broken wrong_version missing_symbol)
+  add_library(corridor_test_plugin_${broken} MODULE core/guidance/plugins/${broken}.c)
+  target_link_libraries(corridor_test_plugin_${broken} PRIVATE Corridor::guidance_plugin)
+  target_compile_options(corridor_test_plugin_${broken} PRIVATE -Wall -Wextra -Werror)
+  list(APPEND CORRIDOR_TEST_PLUGINS corridor_test_plugin_${broken})
+endforeach()
+set_target_properties(${CORRIDOR_TEST_PLUGINS} PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
+target_link_libraries(test_core_guidance PRIVATE Corridor::guidance_plugin)
+foreach(t test_core_guidance test_montecarlo test_cli)
+  add_dependencies(${t} ${CORRIDOR_TEST_PLUGINS} corridor_fnpeg)
+endforeach()

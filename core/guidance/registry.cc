@@ -10,12 +10,14 @@ namespace corridor::guidance {
 LawRegistration OpenLoopLaw();  // open_loop.cc
 LawRegistration OfflineLaw();   // closed_loop.cc
 LawRegistration OnlineLaw();    // closed_loop.cc
+LawRegistration PluginLaw();    // plugin_law.cc
 
 const std::vector<LawRegistration>& RegisteredLaws() {
   static const std::vector<LawRegistration> laws = {
       OpenLoopLaw(),
       OfflineLaw(),
       OnlineLaw(),
+      PluginLaw(),
   };
   return laws;
 }

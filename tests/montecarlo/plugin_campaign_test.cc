@@ -1,0 +1,90 @@
+// Plug-in guidance through `corridor run` (montecarlo/campaign.cc's factory):
+// a law that fails some trials leaves a complete store with those trials
+// recorded as guidance failures; a broken library exits 2 before any file is
+// written.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "montecarlo/store.h"
+#include "tests/montecarlo/test_util.h"
+
+namespace corridor::montecarlo {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CampaignText;
+using testing::ScratchDir;
+using testing::WriteCampaign;
+
+std::string PluginDir() { return (fs::path(CORRIDOR_BINARY).parent_path() / "plugins").string(); }
+
+// The test campaign with its open-loop guidance replaced by `guidance`.
+std::string WithGuidance(int trials, const std::string& guidance) {
+  std::string text = CampaignText(trials, "failures");
+  const std::string open = "guidance: {mode: open-loop, bank_deg: 40}";
+  text.replace(text.find(open), open.size(), "guidance: " + guidance);
+  return text;
+}
+
+int RunCorridor(const std::string& campaign, const std::string& out) {
+  const std::string command = std::string(CORRIDOR_BINARY) + " run " + campaign + " --out " + out +
+                              " --threads 2 --quiet > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(PluginCampaign, FailingTrialsAreRecordedAndTheCampaignGoesOn) {
+  ScratchDir dir("plugin-fail");
+  // Trials whose dispersed entry speed is above the nominal 7450 m/s fail
+  // at their first cycle (the test law returns an error there).
+  const std::string campaign =
+      WriteCampaign(dir, "c.yaml",
+                    WithGuidance(12, "{mode: plugin, library: " + PluginDir() +
+                                         "/libcorridor_test_plugin.so, cycles: 5, settings: "
+                                         "{bank_deg: 40, fail_above_speed_m_s: 7450}}"));
+  const std::string store = dir / "s.h5";
+  ASSERT_EQ(RunCorridor(campaign, store), 0);
+  const StoreInfo info = ReadStoreInfo(store);
+  EXPECT_EQ(info.trials_stored, 12);
+  int failed = 0, ok = 0;
+  for (std::int64_t k = 0; k < 12; ++k) {
+    const std::optional<TrialRecord> r = ReadStoredTrial(store, k);
+    ASSERT_TRUE(r.has_value()) << k;
+    if (r->status == static_cast<int>(guidance::TrialStatus::kGuidanceFailure)) {
+      ++failed;
+      EXPECT_NE(r->failure_reason.find("entry speed above the test law's limit"), std::string::npos)
+          << r->failure_reason;
+      EXPECT_TRUE(r->cycles.empty());
+    } else {
+      EXPECT_EQ(r->status, 0) << r->failure_reason;
+      EXPECT_EQ(r->cycles.size(), 5u);
+      ++ok;
+    }
+  }
+  // The speed dispersion is uniform over +-20 m/s: both kinds occur.
+  EXPECT_GT(failed, 0);
+  EXPECT_GT(ok, 0);
+}
+
+TEST(PluginCampaign, BrokenLibrariesExitTwoAndWriteNothing) {
+  ScratchDir dir("plugin-broken");
+  for (const std::string& library :
+       {std::string("libcorridor_test_plugin_missing_symbol.so"),
+        std::string("libcorridor_test_plugin_wrong_version.so"), std::string("no-such.so")}) {
+    const std::string campaign = WriteCampaign(
+        dir, "c.yaml",
+        WithGuidance(4, "{mode: plugin, library: " + PluginDir() + "/" + library + "}"));
+    const std::string store = dir / "s.h5";
+    EXPECT_EQ(RunCorridor(campaign, store), 2) << library;
+    EXPECT_FALSE(fs::exists(store)) << library;
+    EXPECT_FALSE(fs::exists(store + ".journal")) << library;
+  }
+}
+
+}  // namespace
+}  // namespace corridor::montecarlo
