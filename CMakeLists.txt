@@ -86,6 +86,9 @@ add_subdirectory(examples/plugins/fnpeg)
 set_target_properties(corridor_fnpeg PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
 corridor_apply_warnings(corridor_fnpeg)
 
+# cmake --install: corridor, the plug-in headers and the package config.
+include(CorridorInstall)
+
 # ---------------------------------------------------------------------------
 # Tests and benchmarks mirror the source tree.
 # ---------------------------------------------------------------------------

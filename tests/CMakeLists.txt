@@ -33,3 +33,9 @@ target_link_libraries(test_core_guidance PRIVATE Corridor::guidance_plugin)
 foreach(t test_core_guidance test_montecarlo test_cli)
   add_dependencies(${t} ${CORRIDOR_TEST_PLUGINS} corridor_fnpeg)
 endforeach()
+
+# cmake --install into a temporary prefix, the example plug-in built out of
+# tree against it with find_package(Corridor), and flown (about 30 s).
+add_test(NAME install.PluginOutOfTree
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/install/install_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(install.PluginOutOfTree PROPERTIES LABELS install TIMEOUT 300)
