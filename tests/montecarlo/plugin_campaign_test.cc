@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "montecarlo/campaign.h"
 #include "montecarlo/store.h"
 #include "tests/montecarlo/test_util.h"
 
@@ -84,6 +85,48 @@ TEST(PluginCampaign, BrokenLibrariesExitTwoAndWriteNothing) {
     EXPECT_FALSE(fs::exists(store)) << library;
     EXPECT_FALSE(fs::exists(store + ".journal")) << library;
   }
+}
+
+// The example FNPEG-family predictor-corrector (examples/plugins/fnpeg),
+// built by the test suite, through `corridor run`: it nulls the predicted
+// range error at the final time, so the reachable trials of a small
+// campaign end within a few km of the target (0.7 to 12.7 km here with 40
+// cycles; Table 6.1, 200 trials, 80 cycles: median 1.8 km, docs/plugins.md).
+TEST(PluginCampaign, TheExamplePredictorCorrectorFliesASmallCampaign) {
+  ScratchDir dir("plugin-fnpeg");
+  const std::string campaign = WriteCampaign(
+      dir, "c.yaml",
+      WithGuidance(6, "{mode: plugin, library: " + PluginDir() +
+                          "/libcorridor_fnpeg.so, cycles: 40, settings: {final_bank_deg: 40}}"));
+  const std::string store = dir / "s.h5";
+  ASSERT_EQ(RunCorridor(campaign, store), 0);
+  int reachable = 0;
+  for (std::int64_t k = 0; k < 6; ++k) {
+    const std::optional<TrialRecord> r = ReadStoredTrial(store, k);
+    ASSERT_TRUE(r.has_value()) << k;
+    EXPECT_EQ(r->status, 0) << r->failure_reason;
+    EXPECT_EQ(r->cycles.size(), 40u);
+    // Trials whose full-lift-up flight falls short of the target (trial 3
+    // here, by 246 km) are out of any law's reach; the others end close.
+    if (r->Value("lift_up_range_margin_m") > 0.0) {
+      EXPECT_LT(r->Value("miss_distance_m"), 20e3) << k;
+      ++reachable;
+    }
+    EXPECT_DOUBLE_EQ(r->Value("final_time_s"), 1600.0);
+  }
+  EXPECT_GE(reachable, 4);
+}
+
+// The shipped campaign names the example by a path relative to itself,
+// into the default build folder.
+TEST(PluginCampaign, TheShippedCampaignFindsTheExampleInTheDefaultBuild) {
+  if (fs::path(CORRIDOR_BINARY).parent_path() != fs::path(CORRIDOR_SOURCE_DIR) / "build") {
+    GTEST_SKIP() << "not the default build folder";
+  }
+  const CampaignConfig c =
+      LoadCampaign(std::string(CORRIDOR_SOURCE_DIR) + "/configs/campaigns/table6-1-fnpeg.yaml");
+  EXPECT_EQ(c.guidance_mode, "plugin");
+  EXPECT_EQ(c.dispersions.InputNames().size(), 9u);
 }
 
 }  // namespace
