@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -581,6 +583,43 @@ TEST_F(SimulateBadInput, NegativeOrOverflowingSeed) {
   ExpectRejected(MissionPath(),
                  {"--bank-deg", "0", "--dispersion", "table6_1", "--seed", "18446744073709551616"},
                  {"--seed"});
+}
+
+// --- plug-in guidance from the mission's guidance block -----------------
+
+// The mission with a `guidance:` block naming the example plug-in by a path
+// relative to the mission file (a copy of the library beside it).
+std::string WritePluginMission(const ScratchDir& dir, const std::string& library) {
+  std::ifstream in(MissionPath());
+  std::stringstream text;
+  text << in.rdbuf() << "guidance:\n  mode: plugin\n  library: " << library
+       << "\n  cycles: 40\n  settings: {final_bank_deg: 40}\n";
+  const std::string path = dir.File("plugin-mission.yaml");
+  std::ofstream(path) << text.str();
+  return path;
+}
+
+TEST(SimulatePlugin, FliesThePluginOfTheMissionFile) {
+  ScratchDir dir;
+  fs::copy_file(fs::path(CORRIDOR_BINARY).parent_path() / "plugins" / "libcorridor_fnpeg.so",
+                dir.File("libfnpeg.so"));
+  const RunResult r = RunCorridor({"simulate", WritePluginMission(dir, "libfnpeg.so"), "--guidance",
+                                   "plugin", "--dispersion", "case1", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  const nlohmann::json j = ParseOneObject(r.out);
+  EXPECT_EQ(j["guidance"], "plugin");
+  EXPECT_EQ(j["trial_status"], "ok");
+  EXPECT_EQ(j["cycles"].size(), 40u);
+  // The predictor-corrector nulls the range error (measured: 0.5 km with 80
+  // cycles).
+  EXPECT_LT(j["miss_distance_m"].get<double>(), 10e3);
+}
+
+TEST(SimulatePlugin, AMissingLibraryIsBadInput) {
+  ScratchDir dir;
+  const RunResult r =
+      RunCorridor({"simulate", WritePluginMission(dir, "libnone.so"), "--guidance", "plugin"});
+  ExpectBadInput(r, {"guidance.library", "libnone.so"});
 }
 
 }  // namespace

@@ -30,6 +30,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -121,11 +122,8 @@ class Fnpeg final : public corridor::plugin::Law {
  public:
   Fnpeg(const Settings& s, const corridor_host& host) : s_(s), host_(host) {
     const corridor_mission_info& m = host_.mission();
-    const double r0 = m.planet_radius_m;
-    const double hf = m.target.altitude_m;
-    energy_f_ = Energy(hf, s_.final_speed_m_s);
+    energy_f_ = Energy(m.target.altitude_m, s_.final_speed_m_s);
     if (m.terminal_quantity == CORRIDOR_TERMINAL_ENERGY) energy_f_ = m.terminal_level;
-    (void)r0;
     speed_entry_ = m.entry.speed_m_s;
     sigma0_ = s_.final_bank_deg;
   }
@@ -181,9 +179,8 @@ class Fnpeg final : public corridor::plugin::Law {
       out.time_s[0] = in.time_s;
       out.bank_deg[0] = mode_.sign * Magnitude(sigma0_, e0, e0, mode_);
     }
-    // The law's own state moves with the flight: the sign and the phase at
-    // the cycle's end as predicted are re-derived from the navigated state
-    // at the next cycle, except the sign, which is kept.
+    // The next cycle starts from the sign flown at this cycle's end (the
+    // phase and the heat peak are re-observed from the navigated state).
     mode_.sign = sampler.last_sign != 0.0 ? sampler.last_sign : mode_.sign;
   }
 
