@@ -29,11 +29,26 @@ void ClosedLoopSettings::Validate() const {
 }
 
 ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::ScpSettings& base) {
-  node.ExpectOnly({"mode", "cycles", "intervals_per_cycle", "terminal_weight", "state_weight",
-                   "bank_state_weight", "control_weight", "error_tolerance", "bank_error_max_deg",
-                   "path_slack_weight", "export_directory", "objective", "bank_deg",
-                   "linearize_about_plan", "keep_reference_bank_sign", "path_margin",
-                   "reference_elastic_weight", "recovery_iterations"});
+  node.ExpectOnly({"mode",
+                   "cycles",
+                   "intervals_per_cycle",
+                   "terminal_weight",
+                   "state_weight",
+                   "bank_state_weight",
+                   "control_weight",
+                   "error_tolerance",
+                   "bank_error_max_deg",
+                   "path_slack_weight",
+                   "export_directory",
+                   "objective",
+                   "bank_deg",
+                   "linearize_about_plan",
+                   "keep_reference_bank_sign",
+                   "path_margin",
+                   "reference_elastic_weight",
+                   "recovery_iterations",
+                   "online_start",
+                   "reference_proximal_weight"});
   ClosedLoopSettings s;
   s.reference = base;
   s.cycles = static_cast<int>(node.GetIntIn("cycles", 1, 1000, s.cycles));
@@ -58,6 +73,14 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
       node.GetDoubleIn("reference_elastic_weight", 0.0, 1e9, s.reference_elastic_weight);
   s.recovery_iterations =
       static_cast<int>(node.GetIntIn("recovery_iterations", 0, 100, s.recovery_iterations));
+  if (node.Has("online_start")) {
+    s.online_start = node.GetEnum("online_start", {"optimum", "initial-guess"}) == "optimum"
+                         ? ClosedLoopSettings::OnlineStart::kOptimum
+                         : ClosedLoopSettings::OnlineStart::kInitialGuess;
+  }
+  if (node.Has("reference_proximal_weight")) {
+    s.reference_proximal_weight = node.GetDoubleIn("reference_proximal_weight", 0.0, 1e6, 0.0);
+  }
   if (node.Has("path_margin")) {
     const ConfigNode pm = node.Child("path_margin");
     pm.ExpectOnly({"heat_rate", "dynamic_pressure", "normal_load"});
@@ -185,6 +208,9 @@ CycleOutput ClosedLoopTrial::Cycle(const CycleInput& in) {
   scp::ScpSettings rs = settings_.reference;
   rs.intervals = intervals;
   rs.initial_guess_bank_deg.reset();
+  if (settings_.reference_proximal_weight) {
+    rs.proximal_weight = *settings_.reference_proximal_weight;
+  }
   // One SCP iteration (one reference SOCP) from `guess`.
   auto one_iteration = [&model, &rs](const scp::ScpProblem& p, const scp::NodeTrajectory& guess) {
     scp::ScpOptimizer optimizer(model, p, rs);
@@ -318,7 +344,11 @@ LawRegistration ClosedLoopLaw(bool online) {
                     const mission::Mission& mission) -> std::unique_ptr<Guidance> {
     const ClosedLoopSettings& loop = SettingsAs<ClosedLoopLawSettings>(settings).loop;
     auto model = std::make_shared<const models::EntryModel>(mission.model);
-    scp::NodeTrajectory reference = OptimizeReference(mission, *model, loop.reference);
+    scp::NodeTrajectory reference =
+        online && loop.online_start == ClosedLoopSettings::OnlineStart::kInitialGuess
+            ? scp::InitialGuess(*model, scp::ProblemFromMission(mission, model->scaling()),
+                                loop.reference)
+            : OptimizeReference(mission, *model, loop.reference);
     return std::make_unique<ClosedLoopGuidance>(mission, std::move(model), loop, online,
                                                 std::move(reference));
   };

@@ -58,6 +58,21 @@ struct ClosedLoopSettings {
   // "recovery_<status>". 0 disables the re-plan (the cycle falls back to the
   // last good command). Measured effect: docs/guidance.md.
   int recovery_iterations = 10;
+  // Online guidance: what the first cycle's reference SOCP is linearized
+  // about. kOptimum (the default): the reference optimized to convergence at
+  // the entry interface. kInitialGuess: the optimizer's initial guess, not
+  // optimized (Algorithm 6.3, step 2, as printed; with `optimizer.method:
+  // seed` it is the constant-control propagation), so the references
+  // converge over the cycles instead. Offline guidance always tracks the
+  // optimum.
+  enum class OnlineStart { kOptimum, kInitialGuess };
+  OnlineStart online_start = OnlineStart::kOptimum;
+  // Online guidance: the weight of the proximal term in each cycle's
+  // reference SOCP (scp::ScpSettings::proximal_weight, basic algorithm).
+  // Unset keeps the optimizer's weight; 0 removes the term, as the printed
+  // Algorithm 6.3 has it (one SOCP per cycle never reaches the fixed point
+  // at which the term vanishes, so it damps every cycle's update).
+  std::optional<double> reference_proximal_weight;
   // The per-cycle reference SOCP of online guidance (its objective, trust
   // region and solver settings; the grid and iteration count are set per cycle).
   scp::ScpSettings reference;

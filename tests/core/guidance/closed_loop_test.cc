@@ -8,6 +8,7 @@
 #include "core/common/config_node.h"
 #include "core/common/error.h"
 #include "core/guidance/mission_change.h"
+#include "core/guidance/registry.h"
 #include "core/scp/verification.h"
 #include "dispersions/dispersion_set.h"
 
@@ -350,6 +351,54 @@ TEST(ClosedLoopSettingsParsing, PathMarginBankSignElasticReferenceAndRecovery) {
       EXPECT_NE(std::string(e.what()).find("guidance."), std::string::npos) << e.what();
     }
   }
+}
+
+// Algorithm 6.3 as printed (issue 20): online guidance may start from the
+// optimizer's initial guess instead of the converged optimum, and its
+// per-cycle reference SOCP may drop the proximal term.
+TEST(ClosedLoopSettingsParsing, OnlineStartAndReferenceProximalWeight) {
+  const scp::ScpSettings base;
+  const ClosedLoopSettings d;
+  EXPECT_EQ(d.online_start, ClosedLoopSettings::OnlineStart::kOptimum);
+  EXPECT_FALSE(d.reference_proximal_weight.has_value());
+  const ConfigNode ok = ConfigNode::LoadString(
+      "guidance:\n  online_start: initial-guess\n  reference_proximal_weight: 0\n", "g.yaml");
+  const ClosedLoopSettings s = ParseClosedLoopSettings(ok.Child("guidance"), base);
+  EXPECT_EQ(s.online_start, ClosedLoopSettings::OnlineStart::kInitialGuess);
+  ASSERT_TRUE(s.reference_proximal_weight.has_value());
+  EXPECT_EQ(*s.reference_proximal_weight, 0.0);
+  for (const char* text : {"guidance:\n  online_start: constant\n",
+                           "guidance:\n  reference_proximal_weight: -1e-3\n"}) {
+    const ConfigNode bad = ConfigNode::LoadString(text, "g.yaml");
+    try {
+      ParseClosedLoopSettings(bad.Child("guidance"), base);
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("g.yaml:2"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(ClosedLoopSettingsParsing, OnlineStartFromTheInitialGuessBuildsTheGuessAsReference) {
+  const mission::Mission m = mission::LoadMission(kMission);
+  const ConfigNode block = ConfigNode::LoadString(
+      "guidance:\n  mode: online\n  online_start: initial-guess\n", "c.yaml");
+  const GuidanceSpec spec = ParseGuidance(block.Child("guidance"), GuidanceContext{m});
+  const std::unique_ptr<Guidance> g = MakeGuidance(spec, m);
+  const auto* online = dynamic_cast<const ClosedLoopGuidance*>(g.get());
+  ASSERT_NE(online, nullptr);
+  const models::EntryModel model(m.model);
+  const scp::ScpSettings rs = SettingsAs<ClosedLoopLawSettings>(*spec.settings).loop.reference;
+  const scp::NodeTrajectory guess =
+      scp::InitialGuess(model, scp::ProblemFromMission(m, model.scaling()), rs);
+  ASSERT_EQ(online->reference().x.size(), guess.x.size());
+  for (std::size_t i = 0; i < guess.x.size(); ++i) {
+    EXPECT_EQ(online->reference().x[i], guess.x[i]) << i;
+  }
+  // It is the guess, not the optimum: the optimum ends on the target's
+  // altitude, the guess does not.
+  const double h_end = model.scaling().AltitudeFromRadius(guess.x.back()[models::kR]);
+  EXPECT_GT(std::abs(h_end - m.target.altitude_m), 100.0);
 }
 
 TEST(MissionChange, Table62Cases) {
