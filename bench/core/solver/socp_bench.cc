@@ -5,6 +5,10 @@
 // of dimension 8 on the state deviation at every node, linear terminal
 // constraints and a linear objective.
 //
+// BM_CbfFile solves stored problems instead: two tracking QCQPs of the
+// offline flight (tests/core/solver/data) and the shared SOCP suite
+// (../shared/socp-suite), setup included, and reports the iterations.
+//
 // Run: bench_core_solver --benchmark_repetitions=3
 
 #include <benchmark/benchmark.h>
@@ -13,8 +17,10 @@
 
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "core/solver/cbf.h"
 #include "core/solver/problem_builder.h"
 #include "core/solver/socp.h"
 
@@ -157,6 +163,39 @@ void BM_EntryShapedUpdateAndResolve(benchmark::State& state) {
   ReportCounters(state, solver, r, total_solve_s, total_iterations);
 }
 
+// The stored problems of BM_CbfFile, indexed by its argument.
+const char* const kCbfFiles[] = {
+    CORRIDOR_SOURCE_DIR "/tests/core/solver/data/tracking_t01280.0.cbf",
+    CORRIDOR_SOURCE_DIR "/tests/core/solver/data/tracking_t01360.0.cbf",
+    CORRIDOR_SHARED_DIR "/socp-suite/dimacs-nb.cbf",
+    CORRIDOR_SHARED_DIR "/socp-suite/dimacs-nql30.cbf",
+    CORRIDOR_SHARED_DIR "/socp-suite/dimacs-qssp30.cbf",
+    CORRIDOR_SHARED_DIR "/socp-suite/mm-CVXQP1_S.cbf",
+    CORRIDOR_SHARED_DIR "/socp-suite/mm-DUAL1.cbf",
+    CORRIDOR_SHARED_DIR "/socp-suite/mm-HS118.cbf",
+    CORRIDOR_SHARED_DIR "/socp-suite/mm-HS21.cbf",
+    CORRIDOR_SHARED_DIR "/socp-suite/mm-HS35.cbf",
+    CORRIDOR_SHARED_DIR "/socp-suite/mm-QAFIRO.cbf",
+    CORRIDOR_SHARED_DIR "/socp-suite/mm-QPCBLEND.cbf",
+};
+
+// Setup and solve of one stored problem (the time `corridor socp` reports).
+void BM_CbfFile(benchmark::State& state) {
+  const std::string path = kCbfFiles[state.range(0)];
+  const StandardFormProgram program = ToStandardForm(ReadCbfFile(path));
+  Result r;
+  for (auto _ : state) {
+    Solver solver(program.problem);
+    r = solver.Solve();
+    benchmark::DoNotOptimize(r.objective);
+  }
+  if (r.status != Status::kOptimal) throw std::runtime_error(path + ": not solved optimal");
+  state.SetLabel(path.substr(path.find_last_of('/') + 1));
+  state.counters["iterations"] = r.iterations;
+  state.counters["objective"] = program.objective_sign * r.objective;
+}
+
+BENCHMARK(BM_CbfFile)->DenseRange(0, 11)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EntryShapedSetupAndSolve)
     ->Arg(50)
     ->Arg(100)
