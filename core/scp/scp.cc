@@ -454,7 +454,7 @@ class Transcription {
   }
 
   // The l1 merit function (5.70, 5.82). The terminal-condition error is
-  // penalized like a dynamics defect (weight mu_1): it is zero once the exact
+  // penalized with weight mu_T (merit_terminal_weight): it is zero once the exact
   // conditions are imposed, and while the terminal continuation is active it
   // makes progress toward the target count as a decrease.
   double Merit(const Iterate& z) const { return MeritValue(Terms(z), settings_); }
@@ -1261,10 +1261,11 @@ bool ScpOptimizer::Step() {
                       : st.s.SpeedToSi(accepted.x.back()[models::kV]);
   st.result.history.push_back(rec);
   st.result.iterations = k;
+  // When small, every acceptance rule above returned z: a converged
+  // trajectory is a subproblem's solution.
   st.ref = std::move(accepted);
   st.merit_ref = rec.merit;
   if (small) {
-    st.ref = z;  // a converged trajectory is a subproblem's solution
     st.Finish(ScpStatus::kConverged);
   } else if (k >= settings.max_iterations) {
     st.Finish(ScpStatus::kMaxIterations);

@@ -1,7 +1,7 @@
 #pragma once
 // Entry trajectory optimization by sequential convex programming (Wang 2018,
 // chapter 5): the 7-state bank-rate model transcribed by core/scp/transcription.h
-// (the trapezoid by default, the exact discretization on request), linearized
+// (the exact discretization by default, the seed's trapezoid on request), linearized
 // about the previous iterate, solved as a sequence of SOCPs by one of three
 // algorithms:
 //
@@ -26,7 +26,7 @@
 // evaluated on the previous iterate (not linearized), as in the seed; the
 // exact discretization differentiates the full dynamics.
 //
-// Conventions the seed leaves open, chosen here and documented in the README:
+// Conventions the seed leaves open, chosen here (docs/scp-details.md):
 //   * path constraints enter the merit function normalized by their limits
 //     (p / p_max - 1), so mu_2 weighs comparable quantities;
 //   * the Goldstein test uses the directional derivative of the merit function
@@ -117,16 +117,16 @@ struct ScpSettings {
   // subproblem's objective, 0 to disable. Linear objectives leave flat
   // directions in the bank history; without this small penalty the interior
   // point solution jumps between optimal faces and basic SCP can fall into a
-  // two-cycle. It prefers smooth bank profiles and changes the optimum by a
-  // negligible amount (see README).
+  // two-cycle. It prefers smooth bank profiles; with a positive weight the
+  // result is the optimum of the regularized objective (docs/scp-details.md).
   double control_regularization = 0.0;
   // Weight w_p of the proximal term sum_i ||(x_i - x_i^k) ./ delta||^2 added
   // to the basic algorithm's subproblems (delta its trust region), 0 to
   // disable (the other two algorithms have their own step control). It vanishes at a fixed point,
   // so a converged solution is unchanged, but it removes the flat directions of the linearized
   // problem (the bank sign near sigma = 0, where d cos(sigma) / d sigma = 0) along which
-  // consecutive subproblems otherwise jump to opposite corners of the trust region and cycle. See
-  // README ("SCP details").
+  // consecutive subproblems otherwise jump to opposite corners of the trust region and cycle
+  // (docs/scp-details.md).
   double proximal_weight = 1e-3;
   // Once the exact terminal conditions are imposed, the proximal weight is
   // halved after every iteration whose largest change (in units of the
@@ -143,11 +143,9 @@ struct ScpSettings {
   // either.
   // Convergence is still judged on the full step z - ref, and a converged
   // trajectory is a subproblem's solution z, so this changes the path, not
-  // the criterion. Unset: on for the min-heat-load objective, whose
-  // integral cost leaves a long shallow valley that the plain iteration
-  // crawls along (not converged in 30 iterations), and off for the
-  // final-speed objectives, which their terminal constraints pin down and
-  // which converge faster without it. See README ("SCP details").
+  // the criterion. Unset: on for the min-heat-load objective and off for the
+  // final-speed objectives (docs/scp-details.md gives the reason and the
+  // measurements).
   std::optional<bool> step_acceleration;
   bool StepAcceleration() const {
     return step_acceleration.value_or(objective == Objective::kMinHeatLoad);
@@ -195,9 +193,7 @@ struct ScpSettings {
   // conditions in the merit functions (5.70, 5.82, 5.83), a Corridor addition
   // (the printed merits have no such term: 0), so that the progress of the
   // terminal continuation counts as a decrease. Range [0, 1e12]; Corridor's
-  // default is mu_1's 100. (1000 lets the trust-region algorithm finish the
-  // sweep's targets that it stalls short of at 100, but some of those runs
-  // then converge on plans that lean on virtual control: docs/scp.md.)
+  // default is mu_1's 100 (docs/scp.md measures 1000 on the mission sweep).
   double merit_terminal_weight = 100.0;
   // State bounds (5.43) in user units.
   double altitude_min_m = 0.0;
@@ -284,10 +280,10 @@ struct MeritTerms {
   // slack penalty w_s ||s|| of the line search and the control
   // regularization, but without the virtual-control penalty.
   double objective = 0.0;
-  double virtual_control_norm = 0.0;  // ||eta||_2, weighted by w_eta (5.84)
+  double virtual_control_norm = 0.0;  // ||eta||_2; MeritValue weighs it by w_eta (5.84)
   double dynamics_l1 = 0.0;           // sum_i ||h_i||_1 (or of the linearized h^_i)
   double path_l1 = 0.0;               // sum_i ||g_i^+||_1, normalized by the limits
-  double terminal_l1 = 0.0;           // l1 terminal error, weighted by merit_terminal_weight
+  double terminal_l1 = 0.0;           // l1 terminal error; MeritValue weighs it by mu_T
 };
 // J + w_eta ||eta|| + mu_1 dynamics + mu_T terminal + mu_2 path.
 double MeritValue(const MeritTerms& terms, const ScpSettings& settings);
@@ -316,11 +312,17 @@ struct NodeTrajectory {
 
 struct IterationRecord {
   int iteration = 0;
-  double objective = 0.0;           // in the objective's user unit (m/s or J/m^2)
-  double merit = 0.0;               // l1 merit of the accepted iterate (dimensionless objective)
-  double step_length = 1.0;         // line search alpha (1 otherwise)
-  double trust_radius_scale = 1.0;  // trust-region scaling of the initial radius
-  StateVectorSi max_change{};       // largest change of each state vs. the previous iterate
+  double objective = 0.0;  // in the objective's user unit (m/s or J/m^2)
+  double merit = 0.0;      // l1 merit of the accepted iterate (dimensionless objective)
+  // The line search's alpha; the basic algorithm's step factor (0.5 or 2
+  // under step acceleration, 1 otherwise); the trust-region algorithm's ratio
+  // of actual to predicted merit decrease (TrustRegionStep::ratio).
+  double step_length = 1.0;
+  // The factor on the trust region of this iteration's last subproblem: the
+  // trust-region algorithm's scale of its initial radius (1 for the others)
+  // times the infeasibility retries' widening.
+  double trust_radius_scale = 1.0;
+  StateVectorSi max_change{};  // largest change of each state vs. the previous iterate
   bool accepted = true;
   std::string solver_status;
   int solver_iterations = 0;
