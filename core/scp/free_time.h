@@ -12,10 +12,13 @@
 // The iteration is Algorithm 5.1 (the basic algorithm of core/scp/scp.h):
 // the componentwise trust region on the states, plus |T - T^k| <= the time
 // trust region, the bounds T in [min, max] from the mission, the terminal
-// continuation, the proximal term (with the time step in it) and the retry
-// with a widened trust region when a subproblem is infeasible. It converges
-// when the exact terminal conditions hold, every state changed by less than
-// its tolerance and T by less than the time tolerance.
+// continuation, the proximal term (with the time step in it) and the
+// infeasibility retries (the trust regions widened 2x up to 16x, then the
+// continuation reach halved down to 1/16). The continuation and the retries
+// are always on here, whatever ScpSettings::terminal_continuation and
+// infeasibility_retries say; step_acceleration and export_directory are not
+// used. It converges when the exact terminal conditions hold, every state
+// changed by less than its tolerance and T by less than the time tolerance.
 //
 // Objectives: those of ScpSettings::objective (the final speed, or the heat
 // load, whose integral now depends on T to first order through the step),
@@ -23,8 +26,8 @@
 // (negative rewards a longer flight).
 //
 // Exceptions for API errors (invalid settings, a trapezoid discretization,
-// an algorithm other than basic); the numerical outcome is the ScpResult's
-// status.
+// an algorithm other than basic, elastic subproblems, a guessed flight time
+// outside the bounds); the numerical outcome is the ScpResult's status.
 
 #include "core/mission/mission.h"
 #include "core/scp/scp.h"
