@@ -95,10 +95,8 @@ std::shared_ptr<const AtmosphereModel> TableAtmosphereOf(const CsvTable& table, 
 // (90, 95, 100, 110, 115, 120, 130 and 150 km; the 86 km value is the lower
 // model's own, 6.958e-6 kg/m^3) with a cubic spline in ln(density) whose
 // slope at 86 km equals the lower model's, so density and its gradient are
-// continuous everywhere. Between knots the spline follows the smooth
-// log-density curve; the interpolation error is estimated at a few tenths of
-// a percent (about 1 % where knots are 10 km apart, leaving one knot out
-// shows the scale). Above 150 km the density decays
+// continuous everywhere (docs/models.md gives the interpolation error
+// between knots). Above 150 km the density decays
 // exponentially with the spline's scale height at 150 km. Below 0 m the
 // lowest layer is extended (the formulas remain valid to about -5 km).
 class Us76Atmosphere final : public AtmosphereModel {
@@ -122,7 +120,8 @@ class Us76Atmosphere final : public AtmosphereModel {
   Spline upper_;
 };
 
-// Builds the named model ("us76" or "exponential").
+// Factories of the two analytic models (`atmosphere.model: us76` and
+// `exponential` in a mission file).
 std::shared_ptr<const AtmosphereModel> MakeUs76Atmosphere();
 std::shared_ptr<const AtmosphereModel> MakeExponentialAtmosphere(double density0_kg_m3,
                                                                  double scale_height_m,
