@@ -17,7 +17,8 @@ void WriteTrajectory(h5::Location& location, const std::string& path,
                      const plant::Trajectory& trajectory);
 
 // Reads a trajectory group. Throws InputError naming the file and the dataset
-// when a column is missing, not numeric or of a different length.
+// when a column is missing or of a different length, and h5::Error when one
+// is not numeric (Dataset::ReadAsDouble).
 plant::Trajectory ReadTrajectory(const h5::Location& location, const std::string& path);
 
 }  // namespace corridor::io
