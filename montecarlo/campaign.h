@@ -2,7 +2,8 @@
 // A Monte Carlo campaign file (configs/campaigns/*.yaml): the mission, the
 // guidance mode and its settings, the number of trials, the seed, the
 // dispersions, the retention policy and an optional mission change. The
-// schema is documented in montecarlo/README.md.
+// schema is documented in docs/file-formats.md ("Campaign files") and
+// montecarlo/README.md.
 //
 // Everything here is validated before a campaign creates any file: a bad
 // campaign throws InputError naming the file, the line and the field.
@@ -28,6 +29,8 @@ inline constexpr std::int64_t kMaxTrials = 1000000000;
 // row of every trial is always kept.
 struct RetentionPolicy {
   enum class Mode { kAll, kNone, kFailures, kEvery, kWorst };
+  // kNone for a policy made in code; a campaign file without `retention`
+  // gets kFailures (ParseCampaign).
   Mode mode = Mode::kNone;
   std::int64_t every = 1;  // kEvery: trials whose index is a multiple of `every`
   std::int64_t worst = 0;  // kWorst: how many trials to keep

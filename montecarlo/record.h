@@ -91,7 +91,8 @@ TrialRecord MakeRecord(std::int64_t trial_index, std::vector<double> inputs,
 
 // The version of the binary payloads (records and the journal header). A
 // reader refuses a payload of another version.
-// 3: encoded in table order; 4: the trial record gained termination_code.
+// 3: encoded in table order; 4: the trial record gained termination_code;
+// 5: the journal header gained the mission's data files.
 inline constexpr std::uint32_t kPayloadVersion = 5;
 
 // Binary payload of a record, in the machine's native byte order, and its

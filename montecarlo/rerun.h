@@ -2,7 +2,8 @@
 // Reproducing one trial of a stored campaign from the store alone.
 //
 // The campaign is rebuilt from the store's `config_yaml` and `mission_yaml`
-// attributes (nothing is read from disk besides the store), trial K is
+// attributes and its copies of the mission's data files (/mission_files;
+// nothing is read from disk besides the store), trial K is
 // sampled from the stored seed and planned count, and flown again. Because
 // a trial depends only on (seed, K), the result equals the stored row bit for
 // bit in every non-timing column.

@@ -43,8 +43,10 @@ struct RunOptions {
   double checkpoint_interval_s = 10.0;  // least time between two store checkpoints
   bool progress = true;                 // progress on stderr
   const volatile std::sig_atomic_t* stop = nullptr;  // non-zero requests a clean stop
-  // Called by the writer thread after each batch of commits with the number
-  // of trials committed so far (tests use it to stop a run part way).
+  // Called by the committing thread (the pipeline's sink, or MPI rank 0)
+  // after each CampaignWriter::Commit with the number of trials committed so
+  // far: after every trial in the threaded runner, after every round in the
+  // MPI runner (tests use it to stop a run part way).
   std::function<void(std::int64_t committed)> on_commit;
   // Called by the committing thread with each trial just before it is
   // committed, in trial_index order (trials committed by an earlier run that
@@ -67,7 +69,7 @@ struct RunResult {
   std::int64_t trials_flown = 0;   // trials flown by this run (not counting resumed ones)
   std::int64_t failed = 0;         // stored rows with a non-zero status
   bool complete = false;           // every planned trial is stored
-  bool stopped = false;            // the run was stopped by *stop
+  bool stopped = false;            // stopped (*stop or stop_after_commit) before complete
   bool nothing_to_do = false;      // --resume of a campaign that was already complete
   double wall_time_s = 0.0;
   int threads = 0;

@@ -9,7 +9,8 @@
 // either nothing (before the first checkpoint, which the runner takes before
 // any trial is flown) or a complete, consistent HDF5 file; a process killed
 // at any point, even during a checkpoint, leaves the previous store intact
-// (and at most a stray temporary file, removed by the next run). Trials
+// (and at most a stray temporary file `.NAME.tmp-PID` beside it, which a
+// later run does not remove: its name carries the dead process's id). Trials
 // committed to the journal after the last checkpoint are folded into the
 // store by `corridor run --resume`.
 
@@ -70,8 +71,8 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
 struct StoreInfo {
   std::string config_yaml;
   std::string mission_yaml;
-  // Copies of the mission's data files (root attribute `mission_files`, a
-  // JSON object name -> text; empty for a store written before it existed).
+  // Copies of the mission's data files (the group /mission_files,
+  // core/io/mission_files.h; empty for a store written before it existed).
   std::map<std::string, std::string> mission_files;
   std::string guidance;
   std::string created_utc;
