@@ -107,9 +107,8 @@ const std::vector<DoubleColumn>& TrialDoubleColumns() {
        [](const TrialOutcome& o) { return o.lift_up.margin_heat_rate; }},
       {"lift_up_range_margin_m", "m", false,
        [](const TrialOutcome& o) { return o.lift_up.range_margin_m; }},
-      // How the flight ended: the integer value of plant::Termination (1 final
-      // time or its safeguard, 2 altitude floor, 5/6/7 terminal altitude/
-      // speed/energy event; docs/file-formats.md, "Free final time").
+      // How the flight ended: the integer value of plant::Termination, whose
+      // declaration in core/plant/plant.h fixes every value (0 to 7).
       {"termination_code", "1", false,
        [](const TrialOutcome& o) { return static_cast<double>(o.report.flight.termination); }},
       {"solver_time_max_s", "s", true, [](const TrialOutcome& o) { return o.solver_time_max_s; }},
