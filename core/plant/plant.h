@@ -61,8 +61,11 @@ double SpecificEnergy_J_kg(const models::Scaling& scaling, const FlightState& st
 struct PlantOptions {
   IntegrationMethod method = IntegrationMethod::kBdf;
   double relative_tolerance = 1e-10;
-  double absolute_tolerance = 1e-10;        // on the dimensionless states
-  long max_steps = 200000;                  // per Advance() call
+  double absolute_tolerance = 1e-10;  // on the dimensionless states
+  // The most internal CVODE steps per CVODE call, i.e. between two stored
+  // samples (an output interval, cut short by command breakpoints and
+  // events); not a budget for a whole Advance().
+  long max_steps = 200000;
   double max_step_s = 0.0;                  // 0: no limit
   double output_step_s = 1.0;               // spacing of the stored samples
   double altitude_floor_m = 0.0;            // the flight stops when it descends through this
