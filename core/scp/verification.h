@@ -39,9 +39,10 @@ struct Verification {
   PathExcess flown_excess;
 };
 
-// Flies the bank history of `result` from the mission's entry state to its
-// final time (nominal environment, the mission's plant settings, no altitude
-// stop other than the floor).
+// Flies the bank history of `result` from the mission's entry state to
+// mission.PlantEndTime_s() in the nominal environment with the mission's
+// plant settings, whose stop events (the altitude floor, a plant
+// target_altitude_m, the terminal condition) end the flight early when met.
 Verification Verify(const mission::Mission& mission, const models::EntryModel& model,
                     const ScpResult& result);
 
