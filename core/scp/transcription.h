@@ -36,9 +36,8 @@
 // stages gives the exact derivatives of the discrete RK4 map, so the linear
 // model is consistent with the propagated defect to rounding. A fixed step
 // keeps the work per interval constant and independent of the iterate (no
-// step-size control to differentiate through, no allocation), and at a 1 s
-// step RK4 agrees with the CVODE plant (relative tolerance 1e-10) to well
-// below the convergence tolerances; see docs/scp.md for the accuracy check.
+// step-size control to differentiate through, no allocation); docs/scp.md
+// measures its agreement with the CVODE plant.
 
 #include <string>
 #include <vector>
