@@ -36,12 +36,15 @@ namespace corridor::montecarlo {
 inline constexpr int kMaxThreads = 1024;
 
 struct RunOptions {
-  std::string out_path;                 // the store; its journal is out_path + ".journal"
-  bool resume = false;                  // continue the campaign stored at out_path
-  int threads = 0;                      // worker threads, 0..kMaxThreads; 0 uses every core
-  std::optional<std::int64_t> trials;   // overrides the campaign's `trials`
-  double checkpoint_interval_s = 10.0;  // least time between two store checkpoints
-  bool progress = true;                 // progress on stderr
+  std::string out_path;                // the store; its journal is out_path + ".journal"
+  bool resume = false;                 // continue the campaign stored at out_path
+  int threads = 0;                     // worker threads, 0..kMaxThreads; 0 uses every core
+  std::optional<std::int64_t> trials;  // overrides the campaign's `trials`
+  // The least time between two store checkpoints; a checkpoint is also at
+  // least ten times the previous one's duration after it
+  // (CampaignWriter::MaybeCheckpoint).
+  double checkpoint_interval_s = 10.0;
+  bool progress = true;                              // progress on stderr
   const volatile std::sig_atomic_t* stop = nullptr;  // non-zero requests a clean stop
   // Called by the committing thread (the pipeline's sink, or MPI rank 0)
   // after each CampaignWriter::Commit with the number of trials committed so
