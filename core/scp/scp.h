@@ -388,10 +388,10 @@ NodeTrajectory FlyOnGrid(const models::EntryModel& model, const ScpProblem& prob
                          const plant::BankCommand& command,
                          plant::FlightSummary* summary = nullptr);
 
-// Propagates the nominal dynamics from the initial state under a bank command
-// running linearly from a start to an end bank (see
-// ScpSettings::initial_guess_bank_deg) and samples it on the grid: the
-// initial guess of every algorithm.
+// The initial guess of every algorithm: the nominal flight from the initial
+// state (FlyOnGrid) under the bank command that ScpSettings chooses: the
+// linear ramp initial_guess_bank_deg when set, otherwise the best ramp of the
+// grid (kRampGrid) or the constant bank rate (kConstantControl).
 NodeTrajectory InitialGuess(const models::EntryModel& model, const ScpProblem& problem,
                             const ScpSettings& settings);
 
