@@ -16,7 +16,9 @@
 
 namespace corridor::mission {
 
-// Terminal conditions. The final speed is free unless set.
+// The five terminal conditions (altitude, longitude, latitude, flight-path
+// angle, heading). The final speed has no condition: the optimizer's
+// objective decides it.
 struct Target {
   double altitude_m = 25000.0;
   double longitude_deg = 12.0;
