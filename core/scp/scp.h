@@ -374,8 +374,9 @@ struct ScpResult {
 
 // Whether a subproblem solution can serve as the next iterate or guidance
 // command: optimal or optimal_inaccurate, or a solve that stopped early
-// (iteration limit, stalled progress) with finite x, primal and dual residuals
-// <= 1e-6 and relative gap <= 1e-3 (the next linearization corrects it).
+// (max_iterations or numerical_error) with finite x, normalized primal and
+// dual residuals <= 1e-6 and relative gap <= 1e-3 (the next linearization
+// corrects it).
 bool UsableSolution(const socp::Result& result);
 
 // Flies the nominal model (the CVODE plant, nominal environment) from the
