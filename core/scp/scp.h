@@ -97,7 +97,7 @@ struct ScpSettings {
   Method method = Method::kCorridor;
   Objective objective = Objective::kMinFinalSpeed;
   Algorithm algorithm = Algorithm::kBasic;
-  int intervals = 200;  // N
+  int intervals = 200;  // N, in [4, 5000]; the mission key is `nodes` (docs/file-formats.md)
   // The discretization of the dynamics (see core/scp/transcription.h). Exact
   // by default: the optimum flies what it plans (docs/scp.md); the guidance
   // tuning for exact references is in docs/guidance.md.
