@@ -341,6 +341,23 @@ std::vector<std::string> DispersionSet::InputNames() const {
   return names;
 }
 
+void DispersionSet::SetSaltelliDesign(std::uint64_t base_samples) {
+  if (method_ == SamplingMethod::kLatinHypercube) {
+    throw ApiError(
+        "a Saltelli design needs sampling pseudo_random or sobol: the Latin hypercube's points "
+        "depend on the planned count, so the design could not be extended by rows");
+  }
+  if (!groups_.empty()) {
+    throw ApiError(fmt::format(
+        "a Saltelli design needs independent inputs (Sobol' indices assume them), and group '{}' "
+        "is correlated",
+        groups_.front().name));
+  }
+  const std::size_t d = SamplerDimensions().size();
+  if (d == 0) throw ApiError("a Saltelli design needs at least one random dispersion");
+  design_.emplace(base_samples, d);
+}
+
 std::vector<std::string> DispersionSet::SamplerDimensions() const {
   std::vector<std::string> names;
   for (const auto& s : scalars_) {
@@ -361,12 +378,17 @@ TrialInputs DispersionSet::Sample(std::uint64_t seed, std::uint64_t trial_index,
   const std::vector<std::string> dimensions = SamplerDimensions();
   std::unique_ptr<UnitSampler> sampler;
   if (!dimensions.empty()) sampler = MakeSampler(method_, seed, trials_planned);
+  if (design_ && design_->dimensions() != dimensions.size()) {
+    throw ApiError("DispersionSet: parameters were added after the Saltelli design was set");
+  }
   // The uniform of a named dimension; a fixed distribution (which has no
   // dimension) gets 1/2, which it ignores.
   const auto uniform_of = [&](const std::string& name) -> double {
     const auto it = std::find(dimensions.begin(), dimensions.end(), name);
     if (it == dimensions.end()) return 0.5;  // a fixed distribution ignores it
-    return sampler->Uniform(trial_index, static_cast<std::size_t>(it - dimensions.begin()));
+    const auto d = static_cast<std::size_t>(it - dimensions.begin());
+    if (design_) return design_->Uniform(*sampler, trial_index, d);
+    return sampler->Uniform(trial_index, d);
   };
 
   for (const auto& s : scalars_) {

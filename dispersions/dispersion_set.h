@@ -19,6 +19,7 @@
 #include "core/common/config_node.h"
 #include "dispersions/density_profile.h"
 #include "dispersions/distribution.h"
+#include "dispersions/saltelli_design.h"
 #include "dispersions/sampler.h"
 
 namespace corridor::dispersions {
@@ -179,6 +180,16 @@ class DispersionSet {
   // The mission-quantity parameters, sorted.
   std::vector<std::string> QuantityNames() const;
 
+  // Draws the sampler dimensions (SamplerDimensions(), in that order) as a
+  // Saltelli design of `base_samples` rows (saltelli_design.h) instead of
+  // one point per trial; call it after every parameter is added. ApiError
+  // when the set has no random sampler dimension, has a correlated group
+  // (Sobol' indices assume independent inputs), or samples with the Latin
+  // hypercube (whose points depend on the planned count, so the design
+  // could not be extended by rows).
+  void SetSaltelliDesign(std::uint64_t base_samples);
+  const std::optional<SaltelliDesign>& saltelli_design() const { return design_; }
+
   SamplingMethod sampling_method() const { return method_; }
   const std::vector<ScalarDispersion>& scalars() const { return scalars_; }  // sorted by name
   const std::vector<GroupDispersion>& groups() const { return groups_; }     // sorted by name
@@ -199,7 +210,10 @@ class DispersionSet {
 
   // The inputs of trial `trial_index` of a campaign with `trials_planned`
   // trials (used by the Latin hypercube only; ApiError there when
-  // trial_index >= trials_planned).
+  // trial_index >= trials_planned). With a Saltelli design, the sampler
+  // dimensions take the trial's row of its design matrix; everything else
+  // (fixed values, the density profile process, navigation errors) is drawn
+  // exactly as without one.
   TrialInputs Sample(std::uint64_t seed, std::uint64_t trial_index,
                      std::uint64_t trials_planned) const;
   // The navigation error of a trial at a guidance cycle.
@@ -216,6 +230,7 @@ class DispersionSet {
   std::optional<DensityProfileDispersion> profile_;
   std::vector<std::string> claimed_;                // every parameter configured, to reject repeats
   std::map<std::string, QuantityNominal> nominal_;  // bound mission quantities
+  std::optional<SaltelliDesign> design_;
 };
 
 // Reads a `dispersions:` mapping (the node itself, not its parent). Throws
