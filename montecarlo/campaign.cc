@@ -60,6 +60,35 @@ RetentionPolicy ParseRetention(const ConfigNode& node) {
   node.Fail("a mapping with 'every: K' or 'worst: N' and 'metric: NAME'");
 }
 
+// The campaign's trial count: `trials`, or with `sensitivity_design` the
+// design's N (d + 2), which `trials` may repeat but not contradict. Sets the
+// design on the (already parsed) dispersions.
+std::int64_t ParseTrialsAndDesign(const ConfigNode& root, dispersions::DispersionSet& set) {
+  if (!root.Has("sensitivity_design")) return root.GetIntIn("trials", 1, kMaxTrials);
+  const ConfigNode design = root.Child("sensitivity_design");
+  design.ExpectMap();
+  design.ExpectOnly({"method", "base_samples"});
+  design.GetEnum("method", {dispersions::SaltelliDesign::Name()});
+  const std::int64_t n = design.GetIntIn("base_samples", 1, 1000000);
+  try {
+    set.SetSaltelliDesign(static_cast<std::uint64_t>(n));
+  } catch (const ApiError& e) {
+    design.Fail(e.what());
+  }
+  const auto trials = static_cast<std::int64_t>(set.saltelli_design()->trials());
+  if (trials > kMaxTrials) {
+    design.FailAt("base_samples", fmt::format("a design of at most {} trials (N (d + 2) = {})",
+                                              kMaxTrials, trials));
+  }
+  if (root.Has("trials") && root.GetInt("trials") != trials) {
+    root.FailAt("trials",
+                fmt::format("{} trials, the Saltelli design's N (d + 2) = {} ({} + 2), or no "
+                            "'trials' entry",
+                            trials, n, set.saltelli_design()->dimensions()));
+  }
+  return trials;
+}
+
 }  // namespace
 
 bool RetentionPolicy::MayRetain(std::int64_t trial_index, guidance::TrialStatus status) const {
@@ -116,7 +145,7 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
                              const std::optional<std::string>& mission_text) {
   const ConfigNode root = ConfigNode::LoadString(text, source);
   root.ExpectOnly({"name", "description", "mission", "guidance", "trials", "seed", "dispersions",
-                   "retention", "mission_change"});
+                   "retention", "mission_change", "sensitivity_design"});
   CampaignConfig c;
   c.source = source;
   c.text = text;
@@ -153,7 +182,6 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
   }
   c.guidance_node = g;
 
-  c.trials = root.GetIntIn("trials", 1, kMaxTrials);
   const long long seed = root.GetInt("seed");
   if (seed < 0) root.FailAt("seed", "a non-negative integer");
   c.seed = static_cast<std::uint64_t>(seed);
@@ -161,6 +189,7 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
     c.dispersions = dispersions::ParseDispersionSet(root.Child("dispersions"));
     BindMissionQuantities(c.dispersions, c.mission, root.Child("dispersions"));
   }
+  c.trials = ParseTrialsAndDesign(root, c.dispersions);
   if (root.Has("retention")) {
     c.retention = ParseRetention(root.Child("retention"));
   } else {

@@ -195,6 +195,20 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
       inputs.emplace_back(inputs_group, name, units.c_str());
     }
 
+    // A Saltelli design: its layout, and each trial's coordinates in it.
+    const std::optional<dispersions::SaltelliDesign>& design = config.dispersions.saltelli_design();
+    std::optional<Column<std::int64_t>> design_matrix;
+    std::optional<Column<std::int64_t>> design_row;
+    if (design) {
+      file.SetAttribute("sampling_design", std::string(dispersions::SaltelliDesign::Name()));
+      file.SetAttribute("design_base_samples", static_cast<std::int64_t>(design->base_samples()));
+      file.SetAttribute("design_inputs",
+                        fmt::format("{}", fmt::join(config.dispersions.SamplerDimensions(), ",")));
+      h5::Group design_group = file.CreateGroup("/trials/design");
+      design_matrix.emplace(design_group, "matrix", nullptr);
+      design_row.emplace(design_group, "row", nullptr);
+    }
+
     h5::Group cycles = file.CreateGroup("/cycles");
     Column<std::int64_t> cycle_owner(cycles, "trial_index", nullptr);
     FieldColumns<guidance::CycleRecord> cycle_fields(cycles, CycleFields());
@@ -223,6 +237,12 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
       fields.Push(*r);
       for (std::size_t i = 0; i < values.size(); ++i) values[i].Push(r->values[i]);
       for (std::size_t i = 0; i < inputs.size(); ++i) inputs[i].Push(r->inputs[i]);
+      if (design) {
+        const dispersions::DesignCoordinates at =
+            design->Locate(static_cast<std::uint64_t>(r->trial_index));
+        design_matrix->Push(at.matrix);
+        design_row->Push(static_cast<std::int64_t>(at.row));
+      }
       for (const guidance::CycleRecord& c : r->cycles) {
         cycle_owner.Push(r->trial_index);
         cycle_fields.Push(c);
@@ -236,6 +256,10 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
     fields.Flush();
     for (Column<double>& c : values) c.Flush();
     for (Column<double>& c : inputs) c.Flush();
+    if (design) {
+      design_matrix->Flush();
+      design_row->Flush();
+    }
     cycle_owner.Flush();
     cycle_fields.Flush();
     const bool all_stored = complete && stats.trials == header.trials_planned;
