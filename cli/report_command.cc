@@ -20,10 +20,10 @@
 #include "cli/output.h"
 #include "core/common/config_node.h"
 #include "core/common/error.h"
+#include "core/common/files.h"
 #include "core/mission/mission.h"
 #include "core/models/entry_dynamics.h"
 #include "reports/compare.h"
-#include "core/common/files.h"
 #include "reports/html.h"
 #include "reports/plots.h"
 #include "reports/report.h"
@@ -234,6 +234,21 @@ void PrintSummary(const reports::Report& r) {
     const reports::WorstTrial& t = r.worst_miss.trials.front();
     std::cout << fmt::format("\nworst {:<24} {:.4g} km (trial {}): {}", "miss_distance_m",
                              t.margin / 1e3, t.trial_index, t.rerun_command);
+  }
+  if (r.sobol) {
+    // Per output, the input with the largest total index.
+    const reports::SobolAnalysis& a = *r.sobol;
+    std::cout << fmt::format("\n\nSobol' indices (Saltelli design, {} of {} rows used)",
+                             a.outputs.front().groups_used, a.groups);
+    for (const reports::SobolOutput& o : a.outputs) {
+      std::size_t top = 0;
+      for (std::size_t i = 1; i < a.inputs.size(); ++i) {
+        if (o.indices.total[i].estimate > o.indices.total[top].estimate) top = i;
+      }
+      std::cout << fmt::format("\n  {:<24} largest total index {} S_T = {:.3f}, S_1 = {:.3f}",
+                               o.output, a.inputs[top], o.indices.total[top].estimate,
+                               o.indices.first_order[top].estimate);
+    }
   }
   std::cout << "\n";
 }

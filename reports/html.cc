@@ -379,6 +379,48 @@ std::string render_html(const Report& r, const PlotSet& plots) {
     o << "</tr></table></div>\n";
     for (const Sensitivity& sv : r.sensitivity) plot("scatter_" + sv.output);
   }
+  o << "<h3 id=\"sobol\">Variance-based (Sobol') indices</h3>\n";
+  if (!r.sobol) {
+    o << "<p class=\"note\">" << html_escape(r.sobol_note) << "</p>\n";
+  } else {
+    const SobolAnalysis& a = *r.sobol;
+    o << "<p>First-order index S<sub>i</sub> (Saltelli 2010): the share of the output's "
+         "variance input i explains alone; total index S<sub>Ti</sub> (Jansen): the share that "
+         "involves input i alone or with others. S<sub>Ti</sub> near 0: the input can be fixed "
+         "anywhere in its range; S<sub>Ti</sub> - S<sub>i</sub>: its interactions. Brackets: "
+         "bootstrap percentile intervals at "
+      << fmt::format("{:g}", 100.0 * r.options.confidence)
+      << " % over the design rows. Saltelli design of " << a.base_samples << " planned rows, "
+      << a.groups << " rows with stored trials; a row is used only whole: " << a.groups_incomplete
+      << " incomplete and " << a.groups_failed
+      << " with a failed trial were dropped. Navigation errors and the density-profile process "
+         "(when configured) are drawn per trial outside the design: their variance counts in "
+         "V and raises every S<sub>Ti</sub>.</p>\n";
+    o << "<div class=\"scroll\"><table><tr><th class=\"l\">input</th>";
+    for (const SobolOutput& so : a.outputs) {
+      o << "<th><code>" << html_escape(so.output) << "</code><br>S<sub>i</sub> [CI]</th><th><code>"
+        << html_escape(so.output) << "</code><br>S<sub>Ti</sub> [CI]</th>";
+    }
+    o << "</tr>\n";
+    const auto cell = [](const SobolIndex& x) {
+      return fmt::format("{:.3f} <span class=\"note\">[{:.3f}, {:.3f}]</span>", x.estimate, x.lower,
+                         x.upper);
+    };
+    for (std::size_t i = 0; i < a.inputs.size(); ++i) {
+      o << "<tr><td class=\"l\"><code>" << html_escape(a.inputs[i]) << "</code></td>";
+      for (const SobolOutput& so : a.outputs) {
+        o << "<td>" << cell(so.indices.first_order[i]) << "</td><td>" << cell(so.indices.total[i])
+          << "</td>";
+      }
+      o << "</tr>\n";
+    }
+    o << "<tr><th class=\"l\">rows used</th>";
+    for (const SobolOutput& so : a.outputs) {
+      o << "<th colspan=\"2\">" << so.groups_used << "</th>";
+    }
+    o << "</tr></table></div>\n";
+    plot("sobol_indices");
+  }
   if (!r.filtering.empty()) {
     o << "<h3 id=\"filtering\">Monte Carlo filtering</h3>\n<p>For each limit (and for a miss "
          "of more than 10 km), the input values of the trials that held are compared with those "

@@ -707,6 +707,45 @@ void SensitivityPlots(const TempDir& dir, const Store& store, const Report& repo
   }
 }
 
+// Grouped bars of the first-order and total indices of each output, with
+// their bootstrap intervals as error bars.
+void SobolPlot(const TempDir& dir, const Report& report, PlotSet& set) {
+  if (!report.sobol) return;
+  const SobolAnalysis& a = *report.sobol;
+  const std::size_t panels = a.outputs.size();
+  std::string s =
+      Header(dir.file("sobol_indices.svg"), 980, 320 * static_cast<int>((panels + 1) / 2));
+  s += fmt::format(
+      "set multiplot layout {},2\nset style data histogram\nset style histogram errorbars gap 1 "
+      "lw 1\nset style fill solid 0.8 border -1\nset boxwidth 0.9\nset yrange [-0.05:1.05]\n"
+      "set ytics 0.2\nset grid ytics\nset xtics rotate by -30 noenhanced\nset key top right\n"
+      "set ylabel 'index (1)'\n",
+      (panels + 1) / 2);
+  for (std::size_t k = 0; k < panels; ++k) {
+    const SobolOutput& so = a.outputs[k];
+    const std::string file = dir.file(fmt::format("sobol_{}.dat", k));
+    std::ofstream out(file);
+    for (std::size_t i = 0; i < a.inputs.size(); ++i) {
+      const SobolIndex& f = so.indices.first_order[i];
+      const SobolIndex& t = so.indices.total[i];
+      out << '"' << a.inputs[i] << "\" " << G(f.estimate) << ' ' << G(f.lower) << ' ' << G(f.upper)
+          << ' ' << G(t.estimate) << ' ' << G(t.lower) << ' ' << G(t.upper) << '\n';
+    }
+    s += fmt::format("set title {}\n", Q(fmt::format("{} ({} rows)", so.output, so.groups_used)));
+    s += fmt::format(
+        "plot {0} using 2:3:4:xtic(1) title 'first order S_i' lc rgb '#1f4e8c', "
+        "'' using 5:6:7 title 'total S_{{Ti}}' lc rgb '#e08a2c'\n",
+        Q(file));
+  }
+  s += "unset multiplot\n";
+  Draw(dir, "sobol_indices", "Sobol' indices",
+       fmt::format("First-order (Saltelli 2010) and total (Jansen) Sobol' indices of each margin "
+                   "and the miss distance over the {} design inputs, with bootstrap percentile "
+                   "intervals at {:g} % as error bars.",
+                   a.inputs.size(), 100.0 * report.options.confidence),
+       s, set);
+}
+
 std::string ConstraintUnits(const std::string& c) {
   if (c == "heat_rate") return "W/m^2";
   if (c == "dynamic_pressure") return "Pa";
@@ -882,6 +921,7 @@ PlotSet render_plots(const Store& store, const Report& report,
   }
   ConvergencePlots(dir, report, set);
   SensitivityPlots(dir, store, report, set);
+  SobolPlot(dir, report, set);
   // Solver times.
   if (store.cycles) {
     std::vector<std::pair<std::string, std::vector<double>>> series;

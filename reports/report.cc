@@ -254,6 +254,81 @@ std::vector<std::size_t> ConvergenceSizes(std::size_t n) {
   return out;
 }
 
+// The Sobol' analysis of a Saltelli-design store (report.h), or nullopt
+// with the reason in `note`.
+std::optional<SobolAnalysis> AnalyseSaltelli(const Store& store, double confidence,
+                                             std::string& note) {
+  if (store.sampling_design.empty()) {
+    note =
+        "Sobol' indices are not shown: they need their own sampling design (campaign key "
+        "sensitivity_design: {method: saltelli, base_samples: N}, docs/reports.md), and this "
+        "campaign drew its trials as plain Monte Carlo, which has no A, B and A_B^(i) "
+        "matrices to pair. The SRC/SRRC above, with their R^2, are the variance decomposition "
+        "for the near-linear case.";
+    return std::nullopt;
+  }
+  SobolAnalysis a;
+  a.design = store.sampling_design;
+  a.base_samples = store.design_base_samples;
+  a.inputs = store.design_inputs;
+  const std::size_t group_size = a.inputs.size() + 2;
+  // Row -> the /trials row of each matrix (npos where not stored).
+  constexpr std::size_t kMissing = static_cast<std::size_t>(-1);
+  std::map<std::int64_t, std::vector<std::size_t>> groups;
+  for (std::size_t r = 0; r < store.trials(); ++r) {
+    auto& g = groups[store.design_row[r]];
+    if (g.empty()) g.assign(group_size, kMissing);
+    g[static_cast<std::size_t>(store.design_matrix[r])] = r;
+  }
+  a.groups = groups.size();
+  std::vector<const std::vector<std::size_t>*> usable;
+  for (const auto& [row, g] : groups) {
+    if (std::find(g.begin(), g.end(), kMissing) != g.end()) {
+      ++a.groups_incomplete;
+      continue;
+    }
+    if (std::any_of(g.begin(), g.end(), [&](std::size_t r) { return store.status[r] != 0; })) {
+      ++a.groups_failed;
+      continue;
+    }
+    usable.push_back(&g);
+  }
+  std::vector<std::string> outputs;
+  for (const char* c : kConstraintNames) outputs.push_back(std::string("margin_") + c);
+  if (store.find("miss_distance_m") != nullptr) outputs.push_back("miss_distance_m");
+  SobolOptions options;
+  options.confidence = confidence;
+  for (const std::string& name : outputs) {
+    const std::vector<double>& y = store.find(name)->values;
+    SaltelliOutputs f;
+    f.ab.assign(a.inputs.size(), {});
+    SobolOutput out;
+    out.output = name;
+    for (const std::vector<std::size_t>* g : usable) {
+      if (!std::all_of(g->begin(), g->end(), [&](std::size_t r) { return std::isfinite(y[r]); })) {
+        ++out.groups_non_finite;
+        continue;
+      }
+      f.a.push_back(y[(*g)[0]]);
+      f.b.push_back(y[(*g)[1]]);
+      for (std::size_t i = 0; i < a.inputs.size(); ++i) f.ab[i].push_back(y[(*g)[2 + i]]);
+    }
+    out.groups_used = f.a.size();
+    if (out.groups_used < 2) continue;
+    out.indices = sobol_indices(f, options);
+    a.outputs.push_back(std::move(out));
+  }
+  if (a.outputs.empty()) {
+    note = fmt::format(
+        "Sobol' indices are not shown: the store holds a Saltelli design, but fewer than two "
+        "of its {} row groups are complete without a failed trial ({} incomplete, {} with a "
+        "failed trial).",
+        a.groups, a.groups_incomplete, a.groups_failed);
+    return std::nullopt;
+  }
+  return a;
+}
+
 }  // namespace
 
 bool constraint_held(const Store& store, const std::string& constraint, std::size_t row) {
@@ -472,6 +547,8 @@ Report build_report(const Store& store, const ReportOptions& options) {
     }
   }
 
+  report.sobol = AnalyseSaltelli(store, options.confidence, report.sobol_note);
+
   // Convergence of the probabilities and of key percentiles.
   {
     Convergence& cv = report.convergence;
@@ -675,6 +752,38 @@ nlohmann::json report_json(const Report& report) {
                              {"count", s.linear.count}};
   }
   j["sensitivity"] = sensitivity;
+
+  if (report.sobol) {
+    const SobolAnalysis& a = *report.sobol;
+    const auto indices = [&](const std::vector<SobolIndex>& v) {
+      nlohmann::json o = nlohmann::json::object();
+      for (std::size_t i = 0; i < a.inputs.size() && i < v.size(); ++i) {
+        o[a.inputs[i]] = {{"estimate", Number(v[i].estimate)},
+                          {"lower", Number(v[i].lower)},
+                          {"upper", Number(v[i].upper)}};
+      }
+      return o;
+    };
+    nlohmann::json outputs = nlohmann::json::object();
+    for (const SobolOutput& o : a.outputs) {
+      outputs[o.output] = {{"groups_used", o.groups_used},
+                           {"groups_non_finite", o.groups_non_finite},
+                           {"variance", Number(o.indices.variance)},
+                           {"first_order", indices(o.indices.first_order)},
+                           {"total", indices(o.indices.total)}};
+    }
+    j["sobol"] = {{"design", a.design},
+                  {"base_samples", a.base_samples},
+                  {"inputs", a.inputs},
+                  {"groups", a.groups},
+                  {"groups_incomplete", a.groups_incomplete},
+                  {"groups_failed", a.groups_failed},
+                  {"confidence", report.options.confidence},
+                  {"outputs", outputs}};
+  } else {
+    j["sobol"] = nullptr;
+    j["sobol_note"] = report.sobol_note;
+  }
 
   nlohmann::json filtering = nlohmann::json::object();
   for (const Filtering& f : report.filtering) {

@@ -25,6 +25,7 @@
 
 #include "reports/confidence.h"
 #include "reports/sensitivity.h"
+#include "reports/sobol_indices.h"
 #include "reports/statistics.h"
 #include "reports/store_reader.h"
 
@@ -189,6 +190,33 @@ struct Filtering {
   FilteringResult result;
 };
 
+// Variance-based (Sobol') indices of one output (a margin or
+// miss_distance_m) over the usable row groups of a Saltelli design.
+struct SobolOutput {
+  std::string output;
+  // Row groups used: complete, no failed trial, the output finite in all.
+  std::size_t groups_used = 0;
+  // Complete groups without a failed trial left out because the output was
+  // not finite in one of their trials.
+  std::size_t groups_non_finite = 0;
+  SobolIndices indices;  // inputs in SobolAnalysis::inputs order
+};
+
+// The Sobol' analysis of a store whose campaign drew a Saltelli design. A
+// row group (the d + 2 trials of one design row) is used only whole: a group
+// with a trial not stored (the campaign stopped early) or failed (status not
+// 0) is dropped, since the estimators pair every A_B^(i) trial with the A and
+// B trials of its row.
+struct SobolAnalysis {
+  std::string design;  // "saltelli"
+  std::int64_t base_samples = 0;
+  std::vector<std::string> inputs;  // design columns
+  std::size_t groups = 0;           // rows with at least one stored trial
+  std::size_t groups_incomplete = 0;
+  std::size_t groups_failed = 0;  // complete but with a failed trial
+  std::vector<SobolOutput> outputs;
+};
+
 // Estimates as the campaign grew: after the first n stored trials, for each
 // n in `trials`.
 struct Convergence {
@@ -255,6 +283,10 @@ struct Report {
   // Outcomes in the order of Filtering::outcome's comment, inputs by name.
   std::vector<Filtering> filtering;
   Convergence convergence;
+  // Present when the store holds a Saltelli design with at least two usable
+  // row groups; otherwise sobol_note says why no index is shown.
+  std::optional<SobolAnalysis> sobol;
+  std::string sobol_note;
   // The campaign's dispersions as configured (empty when config_yaml has no
   // dispersions: block or it does not parse).
   std::vector<DispersionRow> dispersions;

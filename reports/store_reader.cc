@@ -288,6 +288,61 @@ void ValidateTrialIndex(const h5::File& file, const std::string& path, const Sto
   }
 }
 
+// The Saltelli design attributes and columns, all or none.
+void ReadDesign(const h5::File& file, const h5::Group& trials, const std::string& path,
+                std::size_t rows, Store& store) {
+  store.sampling_design = ReadStringAttribute(file, "sampling_design", path, false);
+  if (store.sampling_design.empty()) return;
+  if (store.sampling_design != "saltelli") {
+    Bad(path, "/@sampling_design", fmt::format("'saltelli', found '{}'", store.sampling_design));
+  }
+  store.design_base_samples = ReadIntAttribute(file, "design_base_samples", path);
+  if (store.design_base_samples < 1) {
+    Bad(path, "/@design_base_samples", "a positive number of design rows");
+  }
+  const std::string inputs = ReadStringAttribute(file, "design_inputs", path, true);
+  std::size_t start = 0;
+  while (start <= inputs.size()) {
+    const std::size_t comma = std::min(inputs.find(',', start), inputs.size());
+    store.design_inputs.push_back(inputs.substr(start, comma - start));
+    start = comma + 1;
+  }
+  for (const std::string& name : store.design_inputs) {
+    const bool stored = std::any_of(store.inputs.begin(), store.inputs.end(),
+                                    [&](const NumericColumn& c) { return c.name == name; });
+    if (!stored) {
+      Bad(path, "/@design_inputs",
+          fmt::format("names of /trials/inputs columns, separated by commas; '{}' is none", name));
+    }
+  }
+  if (!trials.IsGroup("design")) {
+    Bad(path, "/trials/design", "the group of design coordinates (matrix, row)");
+  }
+  const h5::Group design = trials.OpenGroup("design");
+  for (const char* name : {"matrix", "row"}) {
+    if (!design.IsDataset(name)) {
+      Bad(path, std::string("/trials/design/") + name, "a 1-D integer dataset");
+    }
+  }
+  const std::vector<NumericColumn> columns = ReadNumericColumns(design, path, {"matrix", "row"});
+  const auto max_matrix = static_cast<std::int64_t>(store.design_inputs.size()) + 2;
+  for (const NumericColumn& c : columns) {
+    if (c.values.size() != rows) {
+      Bad(path, "/trials/design/" + c.name,
+          fmt::format("{} rows, as /trials/trial_index has", rows));
+    }
+    std::vector<std::int64_t> values = AsIntegers(c.values, path, "/trials/design/" + c.name);
+    for (const std::int64_t v : values) {
+      if (v < 0 || (c.name == "matrix" && v >= max_matrix)) {
+        Bad(path, "/trials/design/" + c.name,
+            c.name == "matrix" ? fmt::format("matrix codes in [0, {})", max_matrix)
+                               : std::string("non-negative row numbers"));
+      }
+    }
+    (c.name == "matrix" ? store.design_matrix : store.design_row) = std::move(values);
+  }
+}
+
 Store ReadStoreUnguarded(const std::string& path, const ReadOptions& options) {
   // File::Open throws InputError for a missing or non-HDF5 path. A store that
   // a campaign is still writing (or whose writer died) in SWMR mode is read
@@ -374,6 +429,7 @@ Store ReadStoreUnguarded(const std::string& path, const ReadOptions& options) {
         }
       }
     }
+    ReadDesign(file, trials, path, rows, store);
     if (file.IsGroup("/cycles")) store.cycles = ReadCycles(file.OpenGroup("/cycles"), path);
     ReadTrajectories(file, path, options, store);
   } catch (const h5::Error& e) {

@@ -104,6 +104,18 @@ struct Store {
   // Every /trials/inputs/<name> dataset, sorted by name.
   std::vector<NumericColumn> inputs;
 
+  // A Saltelli design (campaign key sensitivity_design): the design's name
+  // (root attribute sampling_design, "saltelli"; empty for a plain Monte
+  // Carlo store), its planned rows N (design_base_samples), the sampled
+  // inputs in design-column order (design_inputs) and, per /trials row, the
+  // trial's matrix (0 A, 1 B, 2 + i A_B^(i)) and row (/trials/design/matrix
+  // and /trials/design/row).
+  std::string sampling_design;
+  std::int64_t design_base_samples = 0;
+  std::vector<std::string> design_inputs;
+  std::vector<std::int64_t> design_matrix;
+  std::vector<std::int64_t> design_row;
+
   // /cycles, when the store has it.
   std::optional<CycleTable> cycles;
 

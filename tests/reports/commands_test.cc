@@ -489,5 +489,90 @@ TEST_F(Sequential, NightlyJobRunsChecksComparesReportsAndPromotes) {
   }
 }
 
+// A small Saltelli-design campaign of the shipped mission, open loop (three
+// inputs, N = 6: 30 trials), run by the binary: the store holds the design
+// and each trial's coordinates, the stored inputs have the design's
+// structure, and the report computes the indices.
+TEST_F(Sequential, SaltelliCampaignStoresItsDesignAndReportsSobolIndices) {
+  std::ofstream(*dir_ / "saltelli.yaml")
+      << "name: saltelli\nmission: clean-mission.yaml\n"
+      << "guidance:\n  mode: open-loop\n  bank_deg: 40.0\n"
+      << "sensitivity_design: {method: saltelli, base_samples: 6}\nseed: 3\n"
+      << "dispersions:\n"
+         "  sampling: sobol\n"
+         "  initial_altitude_m: {distribution: uniform, min: -200, max: 200}\n"
+         "  density: {distribution: uniform, min: -5, max: 5, unit: percent}\n"
+         "  cl: {distribution: uniform, min: -5, max: 5, unit: percent}\n"
+      << "retention: none\n";
+  const auto run = RunCommand(Corridor("run " + Quote(*dir_ / "saltelli.yaml") + " --out " +
+                                       Quote(*dir_ / "saltelli.h5") + " --threads 1 --quiet"));
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const Store store = read_store(*dir_ / "saltelli.h5");
+  ASSERT_EQ(store.trials(), 30u);
+  EXPECT_EQ(store.trials_planned, 30);
+  EXPECT_EQ(store.sampling_design, "saltelli");
+  EXPECT_EQ(store.design_base_samples, 6);
+  const std::vector<std::string> inputs = {"cl", "density", "initial_altitude_m"};
+  ASSERT_EQ(store.design_inputs, inputs);
+  for (std::size_t r = 0; r < 30; ++r) {
+    EXPECT_EQ(store.design_row[r], static_cast<std::int64_t>(r / 5));
+    EXPECT_EQ(store.design_matrix[r], static_cast<std::int64_t>(r % 5));
+  }
+  for (std::size_t row = 0; row < 6; ++row) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        const std::vector<double>& x = store.find("inputs/" + inputs[k])->values;
+        EXPECT_EQ(x[row * 5 + 2 + i], x[row * 5 + (k == i ? 1 : 0)])
+            << "row " << row << " A_B^(" << i << ") " << inputs[k];
+      }
+    }
+  }
+  const auto report = RunCommand(Corridor("report " + Quote(*dir_ / "saltelli.h5") + " --json"));
+  ASSERT_EQ(report.exit_code, 0);
+  const nlohmann::json j = nlohmann::json::parse(report.out);
+  ASSERT_FALSE(j["sobol"].is_null()) << j["sobol_note"];
+  EXPECT_EQ(j["sobol"]["groups"], 6);
+  EXPECT_EQ(j["sobol"]["groups_failed"], 0);
+  const nlohmann::json& miss = j["sobol"]["outputs"]["miss_distance_m"];
+  EXPECT_EQ(miss["groups_used"], 6);
+  for (const std::string& input : inputs) {
+    EXPECT_TRUE(miss["total"][input]["estimate"].is_number()) << input;
+  }
+  // A plain campaign has no design, and the report says so.
+  ASSERT_EQ(RunCommand(Corridor("run " + Quote(*dir_ / "clean.yaml") + " --out " +
+                                Quote(*dir_ / "plain-5.h5") + " --trials 5 --threads 1 --quiet"))
+                .exit_code,
+            0);
+  const auto plain = RunCommand(Corridor("report " + Quote(*dir_ / "plain-5.h5") + " --json"));
+  ASSERT_EQ(plain.exit_code, 0);
+  const nlohmann::json p = nlohmann::json::parse(plain.out);
+  EXPECT_TRUE(p["sobol"].is_null());
+  EXPECT_NE(p["sobol_note"].get<std::string>().find("plain Monte Carlo"), std::string::npos);
+}
+
+// `trials` contradicting the design, and a Latin hypercube base, are
+// refused before any file is written.
+TEST_F(Sequential, SaltelliCampaignErrorsNameTheField) {
+  const std::string base =
+      "name: bad\nmission: clean-mission.yaml\nguidance:\n  mode: open-loop\n  bank_deg: 40\n"
+      "seed: 3\nsensitivity_design: {method: saltelli, base_samples: 4}\n";
+  std::ofstream(*dir_ / "bad-trials.yaml")
+      << base
+      << "trials: 10\ndispersions:\n  density: {distribution: uniform, min: -5, max: 5, "
+         "unit: percent}\n";
+  std::ofstream(*dir_ / "bad-lhs.yaml")
+      << base
+      << "dispersions:\n  sampling: latin_hypercube\n  density: {distribution: uniform, "
+         "min: -5, max: 5, unit: percent}\n";
+  for (const auto& [file, field] : {std::pair<std::string, std::string>{"bad-trials", "trials"},
+                                    {"bad-lhs", "sensitivity_design"}}) {
+    const auto r = RunCommand(Quote(CORRIDOR_BINARY) + " run " + Quote(*dir_ / (file + ".yaml")) +
+                              " --out " + Quote(*dir_ / (file + ".h5")) + " 2>&1");
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find(field), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(*dir_ / (file + ".h5")));
+  }
+}
+
 }  // namespace
 }  // namespace corridor::reports

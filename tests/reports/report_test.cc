@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -478,6 +479,148 @@ TEST(Report, AttainabilityCountsTrialsOutOfReach) {
   const Report without = build_report(read_store(old / "c.h5"));
   EXPECT_FALSE(without.attainability.has_value());
   EXPECT_TRUE(report_json(without)["attainability"].is_null());
+}
+
+}  // namespace
+}  // namespace corridor::reports
+
+namespace corridor::reports {
+namespace {
+
+// A store of a Saltelli design written by hand: two inputs x1, x2 uniform on
+// (0, 1), margin_heat_rate = x1 + 2 x2 (S_i = S_Ti = 1/5 and 4/5 in closed
+// form), margin_dynamic_pressure = x1 (1 and 0, the latter exactly) and
+// margin_normal_load constant (no index). Row 3 has a failed trial and row
+// 7 lacks a trial: both groups are dropped whole.
+TEST(Report, SobolIndicesOfASaltelliStore) {
+  constexpr std::size_t kRows = 2000;
+  constexpr std::size_t kGroup = 4;  // A, B, A_B^(1), A_B^(2)
+  std::mt19937_64 engine(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<std::int64_t> index, matrix, row;
+  std::vector<std::int32_t> status;
+  std::vector<double> x1, x2, heat, q, load;
+  for (std::size_t j = 0; j < kRows; ++j) {
+    const double a[2] = {u(engine), u(engine)};
+    const double b[2] = {u(engine), u(engine)};
+    for (std::size_t m = 0; m < kGroup; ++m) {
+      if (j == 7 && m == 3) continue;
+      const double v1 = (m == 1 || m == 2) ? b[0] : a[0];
+      const double v2 = (m == 1 || m == 3) ? b[1] : a[1];
+      index.push_back(static_cast<std::int64_t>(j * kGroup + m));
+      matrix.push_back(static_cast<std::int64_t>(m));
+      row.push_back(static_cast<std::int64_t>(j));
+      status.push_back(j == 3 && m == 1 ? 1 : 0);
+      x1.push_back(v1);
+      x2.push_back(v2);
+      heat.push_back(v1 + 2.0 * v2);
+      q.push_back(v1);
+      load.push_back(0.25);
+    }
+  }
+  ScratchDir dir;
+  {
+    h5::File f = h5::File::Create(dir / "saltelli.h5");
+    testing::WriteMinimalStoreAttributes(f, static_cast<std::int64_t>(kRows * kGroup));
+    f.SetAttribute("sampling_design", "saltelli");
+    f.SetAttribute("design_base_samples", static_cast<std::int64_t>(kRows));
+    f.SetAttribute("design_inputs", "x1,x2");
+    f.WriteDataset<std::int64_t>("/trials/trial_index", index);
+    f.WriteDataset<std::int32_t>("/trials/status", status);
+    std::vector<std::string> reasons(index.size());
+    for (std::size_t i = 0; i < status.size(); ++i) reasons[i] = status[i] ? "integrator" : "";
+    f.WriteDataset<std::string>("/trials/failure_reason", reasons);
+    f.WriteDataset<double>("/trials/margin_heat_rate", heat);
+    f.WriteDataset<double>("/trials/margin_dynamic_pressure", q);
+    f.WriteDataset<double>("/trials/margin_normal_load", load);
+    f.WriteDataset<double>("/trials/inputs/x1", x1);
+    f.WriteDataset<double>("/trials/inputs/x2", x2);
+    f.WriteDataset<std::int64_t>("/trials/design/matrix", matrix);
+    f.WriteDataset<std::int64_t>("/trials/design/row", row);
+    f.Close();
+  }
+  const Store store = read_store(dir / "saltelli.h5");
+  ASSERT_EQ(store.sampling_design, "saltelli");
+  ASSERT_EQ(store.design_inputs, (std::vector<std::string>{"x1", "x2"}));
+  const Report r = build_report(store);
+  ASSERT_TRUE(r.sobol.has_value()) << r.sobol_note;
+  const SobolAnalysis& a = *r.sobol;
+  EXPECT_EQ(a.groups, kRows);
+  EXPECT_EQ(a.groups_incomplete, 1u);
+  EXPECT_EQ(a.groups_failed, 1u);
+  ASSERT_EQ(a.outputs.size(), 3u);  // the three margins (no miss distance column)
+  const SobolOutput& h = a.outputs[0];
+  ASSERT_EQ(h.output, "margin_heat_rate");
+  EXPECT_EQ(h.groups_used, kRows - 2);
+  EXPECT_NEAR(h.indices.first_order[0].estimate, 0.2, 0.08);
+  EXPECT_NEAR(h.indices.first_order[1].estimate, 0.8, 0.08);
+  EXPECT_NEAR(h.indices.total[0].estimate, 0.2, 0.03);
+  EXPECT_NEAR(h.indices.total[1].estimate, 0.8, 0.03);
+  // The same numbers as the estimator on the rows assembled by hand.
+  SaltelliOutputs direct;
+  direct.ab.assign(2, {});
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    if (row[i] == 3 || row[i] == 7) continue;
+    (matrix[i] == 0   ? direct.a
+     : matrix[i] == 1 ? direct.b
+                      : direct.ab[static_cast<std::size_t>(matrix[i] - 2)])
+        .push_back(heat[i]);
+  }
+  const SobolIndices expected = sobol_indices(direct);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(h.indices.first_order[i].estimate, expected.first_order[i].estimate);
+    EXPECT_EQ(h.indices.total[i].lower, expected.total[i].lower);
+    EXPECT_EQ(h.indices.total[i].upper, expected.total[i].upper);
+  }
+  const SobolOutput& dq = a.outputs[1];
+  EXPECT_NEAR(dq.indices.first_order[0].estimate, 1.0, 0.08);
+  EXPECT_EQ(dq.indices.total[1].estimate, 0.0);
+  EXPECT_EQ(dq.indices.first_order[1].estimate, 0.0);
+  EXPECT_TRUE(std::isnan(a.outputs[2].indices.total[0].estimate));  // constant output
+  const nlohmann::json j = report_json(r);
+  EXPECT_EQ(j["sobol"]["groups_failed"], 1);
+  EXPECT_EQ(j["sobol"]["outputs"]["margin_heat_rate"]["groups_used"], kRows - 2);
+  EXPECT_DOUBLE_EQ(
+      j["sobol"]["outputs"]["margin_heat_rate"]["total"]["x2"]["estimate"].get<double>(),
+      h.indices.total[1].estimate);
+}
+
+TEST(Report, PlainMonteCarloStoreSaysWhyNoSobolIndices) {
+  ScratchDir dir;
+  const std::string path = dir / "plain.h5";
+  testing::WriteFixtureStore(path);
+  const Report r = build_report(read_store(path));
+  EXPECT_FALSE(r.sobol.has_value());
+  EXPECT_NE(r.sobol_note.find("plain Monte Carlo"), std::string::npos) << r.sobol_note;
+  const nlohmann::json j = report_json(r);
+  EXPECT_TRUE(j["sobol"].is_null());
+  EXPECT_EQ(j["sobol_note"], r.sobol_note);
+}
+
+TEST(Report, SaltelliStoreWithoutItsDesignColumnsIsBadInput) {
+  ScratchDir dir;
+  {
+    h5::File f = h5::File::Create(dir / "bad.h5");
+    testing::WriteMinimalStoreAttributes(f, 4);
+    f.SetAttribute("sampling_design", "saltelli");
+    f.SetAttribute("design_base_samples", std::int64_t{1});
+    f.SetAttribute("design_inputs", "x1,x2");
+    f.WriteDataset<std::int64_t>("/trials/trial_index", std::vector<std::int64_t>{0});
+    f.WriteDataset<std::int32_t>("/trials/status", std::vector<std::int32_t>{0});
+    f.WriteDataset<std::string>("/trials/failure_reason", std::vector<std::string>{""});
+    for (const char* m : {"margin_heat_rate", "margin_dynamic_pressure", "margin_normal_load"}) {
+      f.WriteDataset<double>(std::string("/trials/") + m, std::vector<double>{0.1});
+    }
+    f.WriteDataset<double>("/trials/inputs/x1", std::vector<double>{0.5});
+    f.Close();
+  }
+  try {
+    read_store(dir / "bad.h5");
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    // x2 is not an input column of the store.
+    EXPECT_NE(std::string(e.what()).find("design_inputs"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
