@@ -28,9 +28,9 @@ int RunCheck(const CheckArgs& args) {
   OutputFile junit(
       args.junit_path, "--junit",
       {{args.store_path, "the campaign store"}, {args.criteria_path, "the criteria file"}});
-  const reports::Criteria criteria = reports::load_criteria(args.criteria_path);
-  const reports::Store store = reports::read_store(args.store_path);
-  std::vector<reports::CriterionResult> results = reports::evaluate_criteria(criteria, store);
+  const reports::Criteria criteria = reports::LoadCriteria(args.criteria_path);
+  const reports::Store store = reports::ReadStore(args.store_path);
+  std::vector<reports::CriterionResult> results = reports::EvaluateCriteria(criteria, store);
   // A campaign that the sequential stopping rule ended with a decision is
   // finished by that rule, not interrupted: it gates like a complete store.
   const bool decided_early = store.stop_decision == "holds" || store.stop_decision == "fails";
@@ -66,7 +66,7 @@ int RunCheck(const CheckArgs& args) {
   if (junit.enabled()) {
     {
       std::ofstream out(junit.temporary_path(), std::ios::binary);
-      reports::write_junit(out, criteria, store, results, elapsed);
+      reports::WriteJunit(out, criteria, store, results, elapsed);
       out.flush();
       if (!out) {
         throw std::runtime_error(

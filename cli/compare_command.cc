@@ -26,26 +26,26 @@ int RunCompare(const CompareArgs& args) {
     throw InputError("command line", 0, "--alpha",
                      "expected a significance level strictly between 0 and 1 (for example 0.05)");
   }
-  const reports::Store baseline = reports::read_store(args.baseline_path);
-  const reports::Store candidate = reports::read_store(args.candidate_path);
+  const reports::Store baseline = reports::ReadStore(args.baseline_path);
+  const reports::Store candidate = reports::ReadStore(args.candidate_path);
   reports::CompareOptions options;
   options.alpha = args.alpha;
   if (args.same_campaign) {
-    const std::vector<std::string> d = reports::campaign_differences(baseline, candidate);
+    const std::vector<std::string> d = reports::CampaignDifferences(baseline, candidate);
     if (!d.empty()) {
       throw InputError(
           args.candidate_path, 0, "--same-campaign",
           fmt::format("the baseline's campaign ({}); {}", args.baseline_path, fmt::join(d, "; ")));
     }
   }
-  const reports::Comparison c = reports::compare_stores(baseline, candidate, options);
+  const reports::Comparison c = reports::CompareStores(baseline, candidate, options);
   for (const std::string& d : c.differences) {
     std::cerr << "corridor compare: warning: not the same campaign: " << d << "\n";
   }
   if (args.json) {
-    std::cout << reports::comparison_json(c).dump(2) << "\n";
+    std::cout << reports::ComparisonJson(c).dump(2) << "\n";
   } else {
-    std::cout << reports::comparison_text(c);
+    std::cout << reports::ComparisonText(c);
   }
   return c.regressions == 0 ? kExitOk : kExitCheckFailed;
 }

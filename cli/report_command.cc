@@ -274,20 +274,20 @@ int RunReport(const ReportArgs& args) {
   }
   reports::ReadOptions read;
   read.trajectories = !args.out_dir.empty();
-  const reports::Store store = reports::read_store(args.store_path, read);
+  const reports::Store store = reports::ReadStore(args.store_path, read);
   reports::ReportOptions options;
   options.confidence = args.confidence;
   options.target_probability = args.target;
   options.worst_trials = static_cast<std::size_t>(args.worst);
   if (!args.baseline_path.empty()) {
-    const reports::Store baseline = reports::read_store(args.baseline_path);
-    for (const std::string& d : reports::campaign_differences(baseline, store)) {
+    const reports::Store baseline = reports::ReadStore(args.baseline_path);
+    for (const std::string& d : reports::CampaignDifferences(baseline, store)) {
       std::cerr << "corridor report: warning: " << args.store_path << " and " << args.baseline_path
                 << " are not the same campaign: " << d << "\n";
     }
   }
-  const reports::Report report = reports::build_report(store, options);
-  const nlohmann::json json = reports::report_json(report);
+  const reports::Report report = reports::BuildReport(store, options);
+  const nlohmann::json json = reports::ReportJson(report);
 
   if (!args.out_dir.empty()) {
     std::error_code ec;
@@ -300,7 +300,7 @@ int RunReport(const ReportArgs& args) {
     OutputFile html((dir / "report.html").string());
     OutputFile json_file((dir / "report.json").string());
     OutputFile csv((dir / "trials.csv").string());
-    const reports::PlotSet plots = reports::render_plots(store, report, Boundaries(store));
+    const reports::PlotSet plots = reports::RenderPlots(store, report, Boundaries(store));
     for (const std::string& note : plots.notes) std::cerr << "corridor report: " << note << "\n";
     auto write = [](const OutputFile& f, auto&& body) {
       std::ofstream out(f.temporary_path(), std::ios::binary);
@@ -308,9 +308,9 @@ int RunReport(const ReportArgs& args) {
       out.flush();
       if (!out) throw std::runtime_error("cannot write " + f.temporary_path());
     };
-    write(html, [&](std::ostream& o) { o << reports::render_html(report, plots); });
+    write(html, [&](std::ostream& o) { o << reports::RenderHtml(report, plots); });
     write(json_file, [&](std::ostream& o) { o << json.dump(2) << "\n"; });
-    write(csv, [&](std::ostream& o) { reports::write_trials_csv(store, o); });
+    write(csv, [&](std::ostream& o) { reports::WriteTrialsCsv(store, o); });
     html.Commit();
     json_file.Commit();
     csv.Commit();

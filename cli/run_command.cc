@@ -67,7 +67,7 @@ void RecordStop(const std::string& store_path, const std::string& criteria_path,
   std::string decisions;
   for (const reports::SequentialCriterion& c : stop.criteria()) {
     decisions += fmt::format("{}{}: {} at {} trials", decisions.empty() ? "" : "; ", c.name(),
-                             reports::to_string(c.decision()), c.decided_at());
+                             reports::ToString(c.decision()), c.decided_at());
   }
   file.SetAttribute("stop_criteria_decisions", decisions);
   file.Close();
@@ -97,7 +97,7 @@ int RunRun(const RunArgs& args) {
   options.stop = &g_stop_signal;
   std::optional<reports::SequentialStop> sequential;
   if (!args.stop_when_decided.empty()) {
-    sequential.emplace(reports::load_criteria(args.stop_when_decided));
+    sequential.emplace(reports::LoadCriteria(args.stop_when_decided));
     auto add = [&sequential](const montecarlo::TrialRecord& record) {
       return sequential->add(
           [&record](const std::string& constraint) { return Held(record, constraint); });

@@ -42,10 +42,10 @@ RateComparison CompareRate(const std::string& name, std::uint64_t be, std::uint6
   const bool fisher_fits = bn + cn < (std::uint64_t{1} << 30);
   if (smallest < 5.0 && fisher_fits) {
     r.test = "fisher-exact";
-    r.result = fisher_exact_test(be, bn, ce, cn);
+    r.result = FisherExactTest(be, bn, ce, cn);
   } else {
     r.test = "two-proportion-z";
-    r.result = two_proportion_z_test(be, bn, ce, cn);
+    r.result = TwoProportionZTest(be, bn, ce, cn);
   }
   return r;
 }
@@ -63,11 +63,11 @@ DistributionComparison CompareDistribution(const std::string& metric,
                                            const std::vector<double>& candidate) {
   DistributionComparison d;
   d.metric = metric;
-  d.direction = regression_direction(metric);
+  d.direction = RegressionDirection(metric);
   const std::vector<double> b = Finite(baseline);
   const std::vector<double> c = Finite(candidate);
-  const SampleSummary sb = summarize(b, std::vector<double>{50.0});
-  const SampleSummary sc = summarize(c, std::vector<double>{50.0});
+  const SampleSummary sb = Summarize(b, std::vector<double>{50.0});
+  const SampleSummary sc = Summarize(c, std::vector<double>{50.0});
   d.baseline_count = sb.count;
   d.candidate_count = sc.count;
   d.baseline_mean = sb.mean;
@@ -76,8 +76,8 @@ DistributionComparison CompareDistribution(const std::string& metric,
   d.candidate_median = sc.percentiles.front().value;
   if (b.empty() || c.empty()) return d;
   d.tested = true;
-  d.ks = ks_two_sample(b, c);
-  d.mann_whitney = mann_whitney_u(b, c);
+  d.ks = KsTwoSample(b, c);
+  d.mann_whitney = MannWhitneyU(b, c);
   const double pairs = static_cast<double>(b.size()) * static_cast<double>(c.size());
   // U of the baseline counts pairs with baseline > candidate (ties half).
   d.probability_candidate_greater = 1.0 - d.mann_whitney.statistic / pairs;
@@ -92,7 +92,7 @@ std::string G(double v) {
 
 }  // namespace
 
-Direction regression_direction(const std::string& metric) {
+Direction RegressionDirection(const std::string& metric) {
   if (StartsWith(metric, "margin_")) return Direction::kHigherIsBetter;
   if (metric == "miss_distance_m" || StartsWith(metric, "peak_") || metric == "heat_load_J_m2" ||
       metric == "solver_failures" || StartsWith(metric, "solver_time_") ||
@@ -102,7 +102,7 @@ Direction regression_direction(const std::string& metric) {
   return Direction::kNone;
 }
 
-const char* direction_name(Direction d) {
+const char* DirectionName(Direction d) {
   switch (d) {
     case Direction::kHigherIsBetter:
       return "higher-is-better";
@@ -114,7 +114,7 @@ const char* direction_name(Direction d) {
   return "none";
 }
 
-std::vector<double> holm_adjust(const std::vector<double>& p_values) {
+std::vector<double> HolmAdjust(const std::vector<double>& p_values) {
   const std::size_t m = p_values.size();
   std::vector<std::size_t> order(m);
   std::iota(order.begin(), order.end(), std::size_t{0});
@@ -130,8 +130,8 @@ std::vector<double> holm_adjust(const std::vector<double>& p_values) {
   return adjusted;
 }
 
-Comparison compare_stores(const Store& baseline, const Store& candidate,
-                          const CompareOptions& options) {
+Comparison CompareStores(const Store& baseline, const Store& candidate,
+                         const CompareOptions& options) {
   if (!(options.alpha > 0.0 && options.alpha < 1.0)) {
     throw InputError("command line", 0, "--alpha",
                      "expected a significance level strictly between 0 and 1 (for example 0.05)");
@@ -149,7 +149,7 @@ Comparison compare_stores(const Store& baseline, const Store& candidate,
   auto violations = [](const Store& s, const std::string& c) {
     std::uint64_t n = 0;
     for (std::size_t i = 0; i < s.trials(); ++i) {
-      if (!constraint_held(s, c, i)) ++n;
+      if (!ConstraintHeld(s, c, i)) ++n;
     }
     return n;
   };
@@ -196,7 +196,7 @@ Comparison compare_stores(const Store& baseline, const Store& candidate,
       p.push_back(d.mann_whitney.p_value);
     }
   }
-  const std::vector<double> adjusted = holm_adjust(p);
+  const std::vector<double> adjusted = HolmAdjust(p);
   for (std::size_t i = 0; i < out.rates.size(); ++i) {
     RateComparison& r = out.rates[i];
     r.p_adjusted = adjusted[i];
@@ -217,7 +217,7 @@ Comparison compare_stores(const Store& baseline, const Store& candidate,
   }
   for (const RateComparison& r : out.rates) out.regressions += r.regression ? 1 : 0;
   for (const DistributionComparison& d : out.distributions) out.regressions += d.regression ? 1 : 0;
-  out.differences = campaign_differences(baseline, candidate);
+  out.differences = CampaignDifferences(baseline, candidate);
   return out;
 }
 
@@ -266,7 +266,7 @@ YAML::Node Block(const YAML::Node& root, const char* key) {
 
 }  // namespace
 
-std::vector<std::string> campaign_differences(const Store& baseline, const Store& candidate) {
+std::vector<std::string> CampaignDifferences(const Store& baseline, const Store& candidate) {
   std::vector<std::string> out;
   const YAML::Node bc = Parse(baseline.config_yaml);
   const YAML::Node cc = Parse(candidate.config_yaml);
@@ -295,7 +295,7 @@ std::vector<std::string> campaign_differences(const Store& baseline, const Store
   return out;
 }
 
-nlohmann::json comparison_json(const Comparison& c) {
+nlohmann::json ComparisonJson(const Comparison& c) {
   nlohmann::json j;
   j["baseline"] = c.baseline_path;
   j["candidate"] = c.candidate_path;
@@ -329,7 +329,7 @@ nlohmann::json comparison_json(const Comparison& c) {
   nlohmann::json metrics = nlohmann::json::object();
   for (const DistributionComparison& d : c.distributions) {
     nlohmann::json m;
-    m["direction"] = direction_name(d.direction);
+    m["direction"] = DirectionName(d.direction);
     m["baseline"] = {{"count", d.baseline_count},
                      {"mean", Number(d.baseline_mean)},
                      {"median", Number(d.baseline_median)}};
@@ -357,7 +357,7 @@ nlohmann::json comparison_json(const Comparison& c) {
   return j;
 }
 
-std::string comparison_text(const Comparison& c) {
+std::string ComparisonText(const Comparison& c) {
   std::string o;
   o += fmt::format("baseline   {}\ncandidate  {}\nalpha      {} (family-wise, Holm)\n\n",
                    c.baseline_path, c.candidate_path, c.alpha);
@@ -392,7 +392,7 @@ std::string comparison_text(const Comparison& c) {
     }
     const double nan = std::numeric_limits<double>::quiet_NaN();
     o += fmt::format("{:<26} {:>16} {:>12} {:>12} {:>12} {:>10} {:>10} {:>10}  {}\n", d.metric,
-                     direction_name(d.direction), G(d.baseline_median), G(d.candidate_median),
+                     DirectionName(d.direction), G(d.baseline_median), G(d.candidate_median),
                      G(d.tested ? d.probability_candidate_greater : nan),
                      G(d.tested ? d.ks.p_value : nan), G(d.tested ? d.mann_whitney.p_value : nan),
                      G(d.tested ? d.p_adjusted : nan), verdict);

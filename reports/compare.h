@@ -16,7 +16,7 @@
 //    test decides significance because it has a direction; the KS result is
 //    reported for information.
 //
-// Regression direction per metric (regression_direction): margins
+// Regression direction per metric (RegressionDirection): margins
 // (margin_*) are worse lower; miss_distance_m, peak_*, heat_load_J_m2,
 // solver_failures, solver_time_* and the /cycles solve times are worse
 // higher; every other metric (final state, errors, wall time, solver call
@@ -47,10 +47,10 @@ enum class Direction { kHigherIsBetter, kHigherIsWorse, kNone };
 
 // The regression direction of a metric, named as a /trials column or
 // cycles/<name>.
-Direction regression_direction(const std::string& metric);
+Direction RegressionDirection(const std::string& metric);
 
 // "higher-is-better", "higher-is-worse" or "none".
-const char* direction_name(Direction d);
+const char* DirectionName(Direction d);
 
 struct CompareOptions {
   // Family-wise significance level, strictly between 0 and 1.
@@ -105,7 +105,7 @@ struct Comparison {
   std::vector<std::string> only_in_baseline;
   std::vector<std::string> only_in_candidate;
   std::size_t regressions = 0;
-  // campaign_differences(baseline, candidate): what makes the two campaigns
+  // CampaignDifferences(baseline, candidate): what makes the two campaigns
   // different experiments (empty when they differ only by the code that
   // flew them, the seed or the trial count).
   std::vector<std::string> differences;
@@ -116,20 +116,20 @@ struct Comparison {
 // the mission (mission_yaml) and the dispersions (the configuration's
 // dispersions: block, compared as parsed YAML so that comments and layout do
 // not count). Stores that do not record one of them are not compared on it.
-std::vector<std::string> campaign_differences(const Store& baseline, const Store& candidate);
+std::vector<std::string> CampaignDifferences(const Store& baseline, const Store& candidate);
 
 // Compares the stores. Throws InputError when alpha is not strictly between
 // 0 and 1 (field --alpha) or a store has no trials.
-Comparison compare_stores(const Store& baseline, const Store& candidate,
-                          const CompareOptions& options = {});
+Comparison CompareStores(const Store& baseline, const Store& candidate,
+                         const CompareOptions& options = {});
 
 // Holm's step-down adjustment of p-values: sorted ascending p_(1..m), the
 // adjusted value of p_(i) is max over j <= i of min(1, (m - j + 1) p_(j)),
 // returned in the input order.
-std::vector<double> holm_adjust(const std::vector<double>& p_values);
+std::vector<double> HolmAdjust(const std::vector<double>& p_values);
 
-nlohmann::json comparison_json(const Comparison& comparison);
+nlohmann::json ComparisonJson(const Comparison& comparison);
 // A human-readable table of the comparison.
-std::string comparison_text(const Comparison& comparison);
+std::string ComparisonText(const Comparison& comparison);
 
 }  // namespace corridor::reports

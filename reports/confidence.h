@@ -38,35 +38,33 @@ struct Interval {
 
 // The exact two-sided Clopper-Pearson interval for successes out of trials:
 // each side excludes at most (1 - confidence) / 2 of probability.
-Interval clopper_pearson(std::uint64_t successes, std::uint64_t trials, double confidence = 0.95);
+Interval ClopperPearson(std::uint64_t successes, std::uint64_t trials, double confidence = 0.95);
 
 // The exact one-sided Clopper-Pearson lower bound: the success probability is
 // >= this value with the given confidence. This is the bound gates check.
-double clopper_pearson_lower(std::uint64_t successes, std::uint64_t trials,
-                             double confidence = 0.95);
+double ClopperPearsonLower(std::uint64_t successes, std::uint64_t trials, double confidence = 0.95);
 
 // The exact one-sided Clopper-Pearson upper bound: the success probability is
 // <= this value with the given confidence (for example a bound on a
 // violation rate when the successes counted are violations).
-double clopper_pearson_upper(std::uint64_t successes, std::uint64_t trials,
-                             double confidence = 0.95);
+double ClopperPearsonUpper(std::uint64_t successes, std::uint64_t trials, double confidence = 0.95);
 
 // The smallest number of trials n such that observing at most failures
-// failures in n trials gives a one-sided lower bound (clopper_pearson_lower
+// failures in n trials gives a one-sided lower bound (ClopperPearsonLower
 // of n - failures successes in n trials, at confidence) >= target. With no
 // failures this is ceil(ln(1 - confidence) / ln(target)), the "success run"
 // formula. Throws ApiError if target or confidence is not strictly between 0
 // and 1, or if the answer would exceed 2^53 trials.
-std::uint64_t demonstration_trials(double target, double confidence = 0.95,
-                                   std::uint64_t failures = 0);
+std::uint64_t DemonstrationTrials(double target, double confidence = 0.95,
+                                  std::uint64_t failures = 0);
 
 // How many more trials a campaign needs, after trials trials with failures
 // failures so far, for the gate "one-sided lower bound at confidence >=
 // target" to pass, assuming every further trial succeeds: 0 when it passes
-// already, and demonstration_trials(target, confidence, failures) - trials
+// already, and DemonstrationTrials(target, confidence, failures) - trials
 // otherwise. trials may be 0. If a further trial fails, ask again with the new
-// counts. Throws as demonstration_trials, and also when failures > trials.
-std::uint64_t additional_trials(std::uint64_t trials, std::uint64_t failures, double target,
-                                double confidence = 0.95);
+// counts. Throws as DemonstrationTrials, and also when failures > trials.
+std::uint64_t AdditionalTrials(std::uint64_t trials, std::uint64_t failures, double target,
+                               double confidence = 0.95);
 
 }  // namespace corridor::reports

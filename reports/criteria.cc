@@ -150,9 +150,9 @@ double Statistic(const std::string& statistic, const std::vector<double>& values
   }
   if (v.empty()) return kNaN;
   if (const auto percent = PercentOf(statistic)) {
-    return percentiles(v, std::vector<double>{*percent}).front();
+    return Percentiles(v, std::vector<double>{*percent}).front();
   }
-  const SampleSummary s = summarize(v, std::vector<double>{});
+  const SampleSummary s = Summarize(v, std::vector<double>{});
   if (statistic == "mean") return s.mean;
   if (statistic == "std") return s.std;
   if (statistic == "min") return s.min;
@@ -161,13 +161,13 @@ double Statistic(const std::string& statistic, const std::vector<double>& values
 
 }  // namespace
 
-Criteria load_criteria(const std::string& path) { return Parse(ConfigNode::LoadFile(path)); }
+Criteria LoadCriteria(const std::string& path) { return Parse(ConfigNode::LoadFile(path)); }
 
-Criteria parse_criteria(const std::string& text, const std::string& source) {
+Criteria ParseCriteria(const std::string& text, const std::string& source) {
   return Parse(ConfigNode::LoadString(text, source));
 }
 
-std::vector<CriterionResult> evaluate_criteria(const Criteria& criteria, const Store& store) {
+std::vector<CriterionResult> EvaluateCriteria(const Criteria& criteria, const Store& store) {
   std::vector<CriterionResult> results;
   for (const Criterion& c : criteria.items) {
     CriterionResult r;
@@ -178,8 +178,8 @@ std::vector<CriterionResult> evaluate_criteria(const Criteria& criteria, const S
                          fmt::format("expected at least one trial for criterion '{}' ({}:{})",
                                      c.name, criteria.source, c.line));
       }
-      const ConstraintResult k = constraint_result(store, c.constraint, c.confidence, 0.5);
-      r.measured = clopper_pearson_lower(k.held, k.trials, c.confidence);
+      const ConstraintResult k = EvaluateConstraint(store, c.constraint, c.confidence, 0.5);
+      r.measured = ClopperPearsonLower(k.held, k.trials, c.confidence);
       r.passed = r.measured >= c.probability_at_least;
       r.bound = fmt::format(">= {} (one-sided Clopper-Pearson lower bound at {} % confidence)",
                             G(c.probability_at_least), G(100.0 * c.confidence));
@@ -231,7 +231,7 @@ std::vector<CriterionResult> evaluate_criteria(const Criteria& criteria, const S
   return results;
 }
 
-std::string xml_escape(const std::string& text) {
+std::string XmlEscape(const std::string& text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
@@ -262,8 +262,8 @@ std::string xml_escape(const std::string& text) {
   return out;
 }
 
-void write_junit(std::ostream& out, const Criteria& criteria, const Store& store,
-                 const std::vector<CriterionResult>& results, double time_s) {
+void WriteJunit(std::ostream& out, const Criteria& criteria, const Store& store,
+                const std::vector<CriterionResult>& results, double time_s) {
   const std::size_t failures = static_cast<std::size_t>(std::count_if(
       results.begin(), results.end(), [](const CriterionResult& r) { return !r.passed; }));
   const std::string suite = std::filesystem::path(criteria.source).stem().string();
@@ -280,10 +280,10 @@ void write_junit(std::ostream& out, const Criteria& criteria, const Store& store
   out << fmt::format(
       "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" skipped=\"0\" "
       "time=\"{:.3f}\" timestamp=\"{}\">\n",
-      xml_escape(suite), results.size(), failures, time_s, stamp);
+      XmlEscape(suite), results.size(), failures, time_s, stamp);
   out << "    <properties>\n"
-      << "      <property name=\"store\" value=\"" << xml_escape(store.path) << "\"/>\n"
-      << "      <property name=\"criteria\" value=\"" << xml_escape(criteria.source) << "\"/>\n"
+      << "      <property name=\"store\" value=\"" << XmlEscape(store.path) << "\"/>\n"
+      << "      <property name=\"criteria\" value=\"" << XmlEscape(criteria.source) << "\"/>\n"
       << "      <property name=\"trials\" value=\"" << store.trials() << "\"/>\n"
       << "      <property name=\"failed_trials\" value=\"" << store.failed() << "\"/>\n"
       << "    </properties>\n";
@@ -291,20 +291,20 @@ void write_junit(std::ostream& out, const Criteria& criteria, const Store& store
     const std::string what = r.criterion.kind == Criterion::Kind::kProbability
                                  ? "constraint " + r.criterion.constraint
                                  : r.criterion.statistic + " of " + r.criterion.metric;
-    out << "    <testcase name=\"" << xml_escape(r.criterion.name)
-        << "\" classname=\"corridor.check." << xml_escape(suite) << "\" time=\"0\">\n";
+    out << "    <testcase name=\"" << XmlEscape(r.criterion.name)
+        << "\" classname=\"corridor.check." << XmlEscape(suite) << "\" time=\"0\">\n";
     out << "      <properties>\n"
         << "        <property name=\"measured\" value=\"" << G(r.measured) << "\"/>\n"
-        << "        <property name=\"bound\" value=\"" << xml_escape(r.bound) << "\"/>\n"
+        << "        <property name=\"bound\" value=\"" << XmlEscape(r.bound) << "\"/>\n"
         << "        <property name=\"line\" value=\"" << r.criterion.line << "\"/>\n"
         << "      </properties>\n";
     if (!r.passed) {
       out << "      <failure type=\"criterion\" message=\""
-          << xml_escape(fmt::format("{}: measured {}, expected {}", what, G(r.measured), r.bound))
-          << "\">" << xml_escape(r.message) << "</failure>\n";
+          << XmlEscape(fmt::format("{}: measured {}, expected {}", what, G(r.measured), r.bound))
+          << "\">" << XmlEscape(r.message) << "</failure>\n";
     }
     out << "      <system-out>"
-        << xml_escape(fmt::format("measured {}; bound {}; {}", G(r.measured), r.bound, r.message))
+        << XmlEscape(fmt::format("measured {}; bound {}; {}", G(r.measured), r.bound, r.message))
         << "</system-out>\n";
     out << "    </testcase>\n";
   }

@@ -58,8 +58,8 @@ struct Criteria {
 };
 
 // Reads and validates a criteria file / text.
-Criteria load_criteria(const std::string& path);
-Criteria parse_criteria(const std::string& text, const std::string& source);
+Criteria LoadCriteria(const std::string& path);
+Criteria ParseCriteria(const std::string& text, const std::string& source);
 
 struct CriterionResult {
   Criterion criterion;
@@ -75,16 +75,16 @@ struct CriterionResult {
 // Evaluates every criterion on the store. Throws InputError (at the
 // criterion's line, field metric) when the store lacks the metric, and for a
 // constraint when the store has no trials.
-std::vector<CriterionResult> evaluate_criteria(const Criteria& criteria, const Store& store);
+std::vector<CriterionResult> EvaluateCriteria(const Criteria& criteria, const Store& store);
 
 // Writes a JUnit XML document: one <testsuite> named after the criteria file
 // with one <testcase> per criterion, whose <failure> (when it failed) and
 // <system-out> give the measured value and the bound. time_s is the time the
 // check took.
-void write_junit(std::ostream& out, const Criteria& criteria, const Store& store,
-                 const std::vector<CriterionResult>& results, double time_s);
+void WriteJunit(std::ostream& out, const Criteria& criteria, const Store& store,
+                const std::vector<CriterionResult>& results, double time_s);
 
 // Escapes text for XML content and attribute values.
-std::string xml_escape(const std::string& text);
+std::string XmlEscape(const std::string& text);
 
 }  // namespace corridor::reports

@@ -69,11 +69,11 @@ void MetricRows(std::ostringstream& o, const std::vector<MetricSummary>& metrics
   o << "<th>max</th></tr>\n";
   for (const MetricSummary& m : metrics) {
     if (skip_ids && (m.name == "trial_index" || m.name == "status")) continue;
-    o << "<tr><td class=\"l\"><code>" << html_escape(m.name) << "</code></td><td class=\"l\">"
-      << html_escape(m.units) << "</td><td>" << m.summary.count << "</td><td>" << N(m.summary.mean)
+    o << "<tr><td class=\"l\"><code>" << HtmlEscape(m.name) << "</code></td><td class=\"l\">"
+      << HtmlEscape(m.units) << "</td><td>" << m.summary.count << "</td><td>" << N(m.summary.mean)
       << "</td><td>" << N(m.summary.std) << "</td><td>" << N(m.summary.min) << "</td>";
     for (const Percentile& p : m.summary.percentiles) {
-      if (percentile_supported(p.percent, m.summary.count)) {
+      if (PercentileSupported(p.percent, m.summary.count)) {
         o << "<td>" << N(p.value) << "</td>";
       } else {
         // The sample's extreme value, not an estimate of this percentile.
@@ -99,15 +99,15 @@ int SvgWidth(const std::string& svg) {
 
 void Figure(std::ostringstream& o, const Plot& p) {
   const int width = SvgWidth(p.svg);
-  o << "<figure id=\"plot-" << html_escape(p.id) << "\" class=\"plot\""
+  o << "<figure id=\"plot-" << HtmlEscape(p.id) << "\" class=\"plot\""
     << (width > 0 ? fmt::format(" style=\"max-width:{}px\"", width) : std::string()) << ">\n"
-    << p.svg << "\n<figcaption><b>" << html_escape(p.title) << ".</b> " << html_escape(p.caption)
+    << p.svg << "\n<figcaption><b>" << HtmlEscape(p.title) << ".</b> " << HtmlEscape(p.caption)
     << "</figcaption></figure>\n";
 }
 
 }  // namespace
 
-std::string html_escape(const std::string& text) {
+std::string HtmlEscape(const std::string& text) {
   std::string out;
   out.reserve(text.size());
   for (const char c : text) {
@@ -134,20 +134,19 @@ std::string html_escape(const std::string& text) {
   return out;
 }
 
-std::string render_html(const Report& r, const PlotSet& plots) {
+std::string RenderHtml(const Report& r, const PlotSet& plots) {
   std::ostringstream o;
   const double c = r.options.confidence;
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-    << "<title>Corridor campaign report: " << html_escape(r.store_path) << "</title>\n"
+    << "<title>Corridor campaign report: " << HtmlEscape(r.store_path) << "</title>\n"
     << "<style>" << kStyle << "</style>\n</head>\n<body>\n";
   o << "<h1>Corridor campaign report</h1>\n";
   o << "<table class=\"meta\">"
-    << "<tr><th class=\"l\">store</th><td><code>" << html_escape(r.store_path)
-    << "</code></td></tr>"
-    << "<tr><th class=\"l\">written by</th><td>corridor " << html_escape(r.corridor_version)
-    << " at " << html_escape(r.created_utc) << "</td></tr>"
+    << "<tr><th class=\"l\">store</th><td><code>" << HtmlEscape(r.store_path) << "</code></td></tr>"
+    << "<tr><th class=\"l\">written by</th><td>corridor " << HtmlEscape(r.corridor_version)
+    << " at " << HtmlEscape(r.created_utc) << "</td></tr>"
     << "<tr><th class=\"l\">guidance</th><td>"
-    << html_escape(r.guidance.empty() ? "(not recorded)" : r.guidance) << "</td></tr>"
+    << HtmlEscape(r.guidance.empty() ? "(not recorded)" : r.guidance) << "</td></tr>"
     << "<tr><th class=\"l\">seed</th><td>" << r.seed << "</td></tr>"
     << "<tr><th class=\"l\">trials</th><td>" << r.trials << " stored of " << r.trials_planned
     << " planned"
@@ -165,10 +164,9 @@ std::string render_html(const Report& r, const PlotSet& plots) {
          "<th class=\"l\">distribution</th><th class=\"l\">parameters (bounds, sd, ...)</th>"
          "<th class=\"l\">unit</th></tr>\n";
     for (const DispersionRow& d : r.dispersions) {
-      o << "<tr><td class=\"l\"><code>" << html_escape(d.parameter)
-        << "</code></td><td class=\"l\">" << html_escape(d.distribution)
-        << "</td><td class=\"wrap\">" << html_escape(d.parameters) << "</td><td class=\"l\">"
-        << html_escape(d.unit) << "</td></tr>\n";
+      o << "<tr><td class=\"l\"><code>" << HtmlEscape(d.parameter) << "</code></td><td class=\"l\">"
+        << HtmlEscape(d.distribution) << "</td><td class=\"wrap\">" << HtmlEscape(d.parameters)
+        << "</td><td class=\"l\">" << HtmlEscape(d.unit) << "</td></tr>\n";
     }
     o << "</table>\n";
   }
@@ -178,7 +176,7 @@ std::string render_html(const Report& r, const PlotSet& plots) {
   const std::size_t inputs = r.inputs.size();
   for (std::size_t k = 0; k < r.constraints.size(); ++k) {
     const ConstraintResult& c_k = r.constraints[k];
-    o << "<li><b>" << html_escape(c_k.name) << "</b>: held in " << c_k.held << " of " << c_k.trials
+    o << "<li><b>" << HtmlEscape(c_k.name) << "</b>: held in " << c_k.held << " of " << c_k.trials
       << " trials (" << Percent(c_k.probability) << ", " << N(100.0 * c) << " % interval "
       << Percent(c_k.interval.lower) << " &ndash; " << Percent(c_k.interval.upper) << "); "
       << (c_k.demonstrated
@@ -195,7 +193,7 @@ std::string render_html(const Report& r, const PlotSet& plots) {
         if (best == nullptr || std::abs(x.value.rho) > std::abs(best->value.rho)) best = &x;
       }
       if (best != nullptr) {
-        o << "; strongest driver <code>" << html_escape(best->input) << "</code> (Spearman "
+        o << "; strongest driver <code>" << HtmlEscape(best->input) << "</code> (Spearman "
           << N(best->value.rho) << ")";
       }
     }
@@ -205,7 +203,7 @@ std::string render_html(const Report& r, const PlotSet& plots) {
     << (r.failures.empty()
             ? ""
             : fmt::format(", most often &ldquo;{}&rdquo; ({})",
-                          html_escape(r.failures.front().reason), r.failures.front().count))
+                          HtmlEscape(r.failures.front().reason), r.failures.front().count))
     << ".</li>\n";
   if (const MetricSummary* miss = r.metric("miss_distance_m")) {
     const double p =
@@ -231,7 +229,7 @@ std::string render_html(const Report& r, const PlotSet& plots) {
        "<th>demonstrated</th><th>trials needed (0 failures)</th><th>trials needed "
        "(observed failures)</th><th>more trials</th></tr>\n";
   for (const ConstraintResult& k : r.constraints) {
-    o << "<tr><td class=\"l\">" << html_escape(k.name) << "</td><td>" << N(k.limit) << "</td><td>"
+    o << "<tr><td class=\"l\">" << HtmlEscape(k.name) << "</td><td>" << N(k.limit) << "</td><td>"
       << k.held << "</td><td>" << k.trials << "</td><td>" << Percent(k.probability) << "</td><td>"
       << Percent(k.interval.lower) << "</td><td>" << Percent(k.interval.upper) << "</td><td>"
       << Percent(k.lower_one_sided) << "</td><td class=\"" << (k.demonstrated ? "ok" : "bad")
@@ -317,7 +315,7 @@ std::string render_html(const Report& r, const PlotSet& plots) {
         list += (i ? ", " : "") + std::to_string(g.trials[i]);
       }
       if (g.trials.size() > 20) list += fmt::format(", ... ({} more)", g.trials.size() - 20);
-      o << "<tr><td>" << g.status << "</td><td class=\"l\">" << html_escape(g.reason) << "</td><td>"
+      o << "<tr><td>" << g.status << "</td><td class=\"l\">" << HtmlEscape(g.reason) << "</td><td>"
         << g.count << "</td><td class=\"l\">" << list << "</td></tr>\n";
     }
     o << "</table>\n";
@@ -327,13 +325,13 @@ std::string render_html(const Report& r, const PlotSet& plots) {
   o << "<h2 id=\"worst\">Worst trials</h2>\n<p>The lowest margins, with the command that "
        "reproduces each trial.</p>\n";
   for (const WorstTrials& w : r.worst) {
-    o << "<h3><code>" << html_escape(w.margin)
+    o << "<h3><code>" << HtmlEscape(w.margin)
       << "</code></h3>\n<table><tr><th>trial</th>"
          "<th>margin</th><th>status</th><th class=\"l\">reproduce</th></tr>\n";
     for (const WorstTrial& t : w.trials) {
       o << "<tr><td>" << t.trial_index << "</td><td class=\"" << (t.margin < 0 ? "bad" : "")
         << "\">" << N(t.margin) << "</td><td>" << t.status << "</td><td class=\"l\"><code>"
-        << html_escape(t.rerun_command) << "</code></td></tr>\n";
+        << HtmlEscape(t.rerun_command) << "</code></td></tr>\n";
     }
     o << "</table>\n";
   }
@@ -343,7 +341,7 @@ std::string render_html(const Report& r, const PlotSet& plots) {
          "<th>miss distance (km)</th><th>status</th><th class=\"l\">reproduce</th></tr>\n";
     for (const WorstTrial& t : r.worst_miss.trials) {
       o << "<tr><td>" << t.trial_index << "</td><td>" << fmt::format("{:.4g}", t.margin / 1e3)
-        << "</td><td>" << t.status << "</td><td class=\"l\"><code>" << html_escape(t.rerun_command)
+        << "</td><td>" << t.status << "</td><td class=\"l\"><code>" << HtmlEscape(t.rerun_command)
         << "</code></td></tr>\n";
     }
     o << "</table>\n";
@@ -359,11 +357,11 @@ std::string render_html(const Report& r, const PlotSet& plots) {
          "coefficients do not tell the story, look at the scatter plots).</p>\n";
     o << "<div class=\"scroll\"><table><tr><th class=\"l\">input</th>";
     for (const Sensitivity& sv : r.sensitivity) {
-      o << "<th><code>" << html_escape(sv.output) << "</code><br>SRC / SRRC</th>";
+      o << "<th><code>" << HtmlEscape(sv.output) << "</code><br>SRC / SRRC</th>";
     }
     o << "</tr>\n";
     for (std::size_t i = 0; i < inputs; ++i) {
-      o << "<tr><td class=\"l\"><code>" << html_escape(r.inputs[i].name) << "</code></td>";
+      o << "<tr><td class=\"l\"><code>" << HtmlEscape(r.inputs[i].name) << "</code></td>";
       for (const Sensitivity& sv : r.sensitivity) {
         o << "<td style=\"background:" << RhoColour(sv.rank.coefficients[i]) << "\">"
           << fmt::format("{:.3f}", sv.linear.coefficients[i]) << " / "
@@ -381,7 +379,7 @@ std::string render_html(const Report& r, const PlotSet& plots) {
   }
   o << "<h3 id=\"sobol\">Variance-based (Sobol') indices</h3>\n";
   if (!r.sobol) {
-    o << "<p class=\"note\">" << html_escape(r.sobol_note) << "</p>\n";
+    o << "<p class=\"note\">" << HtmlEscape(r.sobol_note) << "</p>\n";
   } else {
     const SobolAnalysis& a = *r.sobol;
     o << "<p>First-order index S<sub>i</sub> (Saltelli 2010): the share of the output's "
@@ -398,8 +396,8 @@ std::string render_html(const Report& r, const PlotSet& plots) {
          "V and raises every S<sub>Ti</sub>.</p>\n";
     o << "<div class=\"scroll\"><table><tr><th class=\"l\">input</th>";
     for (const SobolOutput& so : a.outputs) {
-      o << "<th><code>" << html_escape(so.output) << "</code><br>S<sub>i</sub> [CI]</th><th><code>"
-        << html_escape(so.output) << "</code><br>S<sub>Ti</sub> [CI]</th>";
+      o << "<th><code>" << HtmlEscape(so.output) << "</code><br>S<sub>i</sub> [CI]</th><th><code>"
+        << HtmlEscape(so.output) << "</code><br>S<sub>Ti</sub> [CI]</th>";
     }
     o << "</tr>\n";
     const auto cell = [](const SobolIndex& x) {
@@ -407,7 +405,7 @@ std::string render_html(const Report& r, const PlotSet& plots) {
                          x.upper);
     };
     for (std::size_t i = 0; i < a.inputs.size(); ++i) {
-      o << "<tr><td class=\"l\"><code>" << html_escape(a.inputs[i]) << "</code></td>";
+      o << "<tr><td class=\"l\"><code>" << HtmlEscape(a.inputs[i]) << "</code></td>";
       for (const SobolOutput& so : a.outputs) {
         o << "<td>" << cell(so.indices.first_order[i]) << "</td><td>" << cell(so.indices.total[i])
           << "</td>";
@@ -436,11 +434,11 @@ std::string render_html(const Report& r, const PlotSet& plots) {
       }
     }
     for (const std::string& oc : outcomes) {
-      o << "<th>" << html_escape(oc == "miss" ? "miss > 10 km" : oc) << "<br>D (p) shift</th>";
+      o << "<th>" << HtmlEscape(oc == "miss" ? "miss > 10 km" : oc) << "<br>D (p) shift</th>";
     }
     o << "</tr>\n";
     for (std::size_t i = 0; i < inputs; ++i) {
-      o << "<tr><td class=\"l\"><code>" << html_escape(r.inputs[i].name) << "</code></td>";
+      o << "<tr><td class=\"l\"><code>" << HtmlEscape(r.inputs[i].name) << "</code></td>";
       for (std::size_t k = 0; k < outcomes.size(); ++k) {
         const Filtering& f = r.filtering[k * inputs + i];
         if (std::isnan(f.result.ks.statistic)) {
@@ -476,7 +474,7 @@ std::string render_html(const Report& r, const PlotSet& plots) {
     }
     o << "</tr>\n";
     for (std::size_t i = 0; i < inputs; ++i) {
-      o << "<tr><td class=\"l\"><code>" << html_escape(r.inputs[i].name) << "</code></td>";
+      o << "<tr><td class=\"l\"><code>" << HtmlEscape(r.inputs[i].name) << "</code></td>";
       for (std::size_t k = 0; k < 3; ++k) {
         const Correlation& x = r.correlations[k * inputs + i];
         o << "<td style=\"background:" << RhoColour(x.value.rho) << "\">" << N(x.value.rho)
@@ -507,7 +505,7 @@ std::string render_html(const Report& r, const PlotSet& plots) {
   if (!plots.notes.empty()) {
     o << "<h2 id=\"notes\">Notes</h2>\n<ul>\n";
     for (const std::string& n : plots.notes)
-      o << "<li class=\"note\">" << html_escape(n) << "</li>\n";
+      o << "<li class=\"note\">" << HtmlEscape(n) << "</li>\n";
     o << "</ul>\n";
   }
   o << "<p class=\"note\">Numbers on this page are in <code>report.json</code> beside it; the "

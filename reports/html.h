@@ -11,9 +11,9 @@
 
 namespace corridor::reports {
 
-std::string render_html(const Report& report, const PlotSet& plots);
+std::string RenderHtml(const Report& report, const PlotSet& plots);
 
 // Escapes &, <, >, " and ' for HTML text and attribute values.
-std::string html_escape(const std::string& text);
+std::string HtmlEscape(const std::string& text);
 
 }  // namespace corridor::reports

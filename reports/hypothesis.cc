@@ -22,12 +22,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Fisher's test.
 constexpr double kFisherTieTolerance = 1e-7;
 
-// The largest n_b * n_c for which ks_two_sample computes an exact p-value:
+// The largest n_b * n_c for which KsTwoSample computes an exact p-value:
 // beyond it the path sum would take minutes.
 constexpr std::uint64_t kKsExactMaxProduct = 10'000'000'000;
 
-void check_rate_counts(std::uint64_t events, std::uint64_t trials, const char* campaign,
-                       const char* function) {
+void CheckRateCounts(std::uint64_t events, std::uint64_t trials, const char* campaign,
+                     const char* function) {
   if (trials == 0) {
     throw ApiError(std::string(function) + ": the " + campaign + " campaign has no trials");
   }
@@ -38,17 +38,17 @@ void check_rate_counts(std::uint64_t events, std::uint64_t trials, const char* c
   }
 }
 
-double rate_shift(std::uint64_t be, std::uint64_t bn, std::uint64_t ce, std::uint64_t cn) {
+double RateShift(std::uint64_t be, std::uint64_t bn, std::uint64_t ce, std::uint64_t cn) {
   return static_cast<double>(ce) / static_cast<double>(cn) -
          static_cast<double>(be) / static_cast<double>(bn);
 }
 
 // 2 (1 - Phi(z)) for the standard normal Phi, without cancellation.
-double two_sided_normal_tail(double z) { return std::erfc(z / std::numbers::sqrt2); }
+double TwoSidedNormalTail(double z) { return std::erfc(z / std::numbers::sqrt2); }
 
 // The non-NaN values of a sample, sorted; throws if there are none.
-std::vector<double> finite_sorted(std::span<const double> values, const char* which,
-                                  const char* function) {
+std::vector<double> FiniteSorted(std::span<const double> values, const char* which,
+                                 const char* function) {
   std::vector<double> kept;
   kept.reserve(values.size());
   for (double v : values) {
@@ -66,7 +66,7 @@ std::vector<double> finite_sorted(std::span<const double> values, const char* wh
 // that alternating series converges slowly, so there Q = 1 - P with the
 // equivalent (Jacobi-transformed) form
 // P(z) = sqrt(2 pi) / z sum_{k>=1} exp(-(2k - 1)^2 pi^2 / (8 z^2)).
-double kolmogorov_sf(double z) {
+double KolmogorovSf(double z) {
   if (!(z > 0.0)) return 1.0;
   if (z < 1.0) {
     const double c = -std::numbers::pi * std::numbers::pi / (8.0 * z * z);
@@ -95,7 +95,7 @@ double kolmogorov_sf(double z) {
 // exp(-2 j^2 z^2) with z = D sqrt(n / 2); callers use it for z >= 1, where
 // the alternating sum loses no precision. Each ratio of binomial
 // coefficients is the product prod_{i=1..t} (n - t + i) / (n + i), t = j k.
-double ks_equal_sizes_sf(std::uint64_t n, std::uint64_t k) {
+double KsEqualSizesSf(std::uint64_t n, std::uint64_t k) {
   double sum = 0.0;
   for (std::uint64_t j = 1; j * k <= n; ++j) {
     const std::uint64_t t = j * k;
@@ -118,7 +118,7 @@ double ks_equal_sizes_sf(std::uint64_t n, std::uint64_t k) {
 // with probability (m - i) / (m + n - i - j). prob[j] carries the probability
 // of having reached (i, j) without meeting the boundary, row by row; mass
 // arriving on the boundary is added to the answer and removed.
-double ks_exact_sf(std::uint64_t m, std::uint64_t n, std::uint64_t h) {
+double KsExactSf(std::uint64_t m, std::uint64_t n, std::uint64_t h) {
   const auto mi = static_cast<std::int64_t>(m);
   const auto ni = static_cast<std::int64_t>(n);
   const auto hi = static_cast<std::int64_t>(h);
@@ -172,13 +172,13 @@ double ks_exact_sf(std::uint64_t m, std::uint64_t n, std::uint64_t h) {
 
 }  // namespace
 
-TestResult two_proportion_z_test(std::uint64_t baseline_events, std::uint64_t baseline_trials,
-                                 std::uint64_t candidate_events, std::uint64_t candidate_trials) {
+TestResult TwoProportionZTest(std::uint64_t baseline_events, std::uint64_t baseline_trials,
+                              std::uint64_t candidate_events, std::uint64_t candidate_trials) {
   const char* fn = "two_proportion_z_test";
-  check_rate_counts(baseline_events, baseline_trials, "baseline", fn);
-  check_rate_counts(candidate_events, candidate_trials, "candidate", fn);
+  CheckRateCounts(baseline_events, baseline_trials, "baseline", fn);
+  CheckRateCounts(candidate_events, candidate_trials, "candidate", fn);
   TestResult r;
-  r.shift = rate_shift(baseline_events, baseline_trials, candidate_events, candidate_trials);
+  r.shift = RateShift(baseline_events, baseline_trials, candidate_events, candidate_trials);
   const double nb = static_cast<double>(baseline_trials);
   const double nc = static_cast<double>(candidate_trials);
   const double pooled = static_cast<double>(baseline_events + candidate_events) / (nb + nc);
@@ -189,22 +189,22 @@ TestResult two_proportion_z_test(std::uint64_t baseline_events, std::uint64_t ba
     return r;
   }
   r.statistic = r.shift / std::sqrt(variance);
-  r.p_value = std::min(1.0, two_sided_normal_tail(std::abs(r.statistic)));
+  r.p_value = std::min(1.0, TwoSidedNormalTail(std::abs(r.statistic)));
   return r;
 }
 
-TestResult fisher_exact_test(std::uint64_t baseline_events, std::uint64_t baseline_trials,
-                             std::uint64_t candidate_events, std::uint64_t candidate_trials) {
+TestResult FisherExactTest(std::uint64_t baseline_events, std::uint64_t baseline_trials,
+                           std::uint64_t candidate_events, std::uint64_t candidate_trials) {
   const char* fn = "fisher_exact_test";
-  check_rate_counts(baseline_events, baseline_trials, "baseline", fn);
-  check_rate_counts(candidate_events, candidate_trials, "candidate", fn);
+  CheckRateCounts(baseline_events, baseline_trials, "baseline", fn);
+  CheckRateCounts(candidate_events, candidate_trials, "candidate", fn);
   const std::uint64_t total = baseline_trials + candidate_trials;
   // Boost forms sums such as draws + events in (signed) int.
   if (total >= (std::uint64_t{1} << 30)) {
     throw ApiError("fisher_exact_test: at most 2^30 - 1 trials in total are supported");
   }
   TestResult r;
-  r.shift = rate_shift(baseline_events, baseline_trials, candidate_events, candidate_trials);
+  r.shift = RateShift(baseline_events, baseline_trials, candidate_events, candidate_trials);
 
   // Table rows: candidate, baseline; columns: events, non-events.
   const std::uint64_t a = candidate_events;
@@ -272,11 +272,11 @@ TestResult fisher_exact_test(std::uint64_t baseline_events, std::uint64_t baseli
   return r;
 }
 
-TestResult ks_two_sample(std::span<const double> baseline, std::span<const double> candidate,
-                         KsMethod method) {
+TestResult KsTwoSample(std::span<const double> baseline, std::span<const double> candidate,
+                       KsMethod method) {
   const char* fn = "ks_two_sample";
-  const std::vector<double> xb = finite_sorted(baseline, "baseline", fn);
-  const std::vector<double> xc = finite_sorted(candidate, "candidate", fn);
+  const std::vector<double> xb = FiniteSorted(baseline, "baseline", fn);
+  const std::vector<double> xc = FiniteSorted(candidate, "candidate", fn);
   const std::uint64_t nb = xb.size();
   const std::uint64_t nc = xc.size();
   // Walk both sorted samples together; after consuming every copy of a value
@@ -306,25 +306,25 @@ TestResult ks_two_sample(std::span<const double> baseline, std::span<const doubl
   } else if (exact && nb == nc && largest / nb * (largest / nb) >= 2 * nb) {
     // Equal sizes and z = D sqrt(n / 2) >= 1: the closed form is exact there
     // and much cheaper than the path sum, whose cost grows with D.
-    r.p_value = ks_equal_sizes_sf(nb, largest / nb);
+    r.p_value = KsEqualSizesSf(nb, largest / nb);
   } else if (exact) {
-    r.p_value = ks_exact_sf(nb, nc, largest);
+    r.p_value = KsExactSf(nb, nc, largest);
   } else {
     const double en =
         static_cast<double>(nb) * static_cast<double>(nc) / static_cast<double>(nb + nc);
-    r.p_value = kolmogorov_sf(std::sqrt(en) * r.statistic);
+    r.p_value = KolmogorovSf(std::sqrt(en) * r.statistic);
   }
-  r.shift = percentile_of_sorted(xc, 50.0) - percentile_of_sorted(xb, 50.0);
+  r.shift = PercentileOfSorted(xc, 50.0) - PercentileOfSorted(xb, 50.0);
   return r;
 }
 
-TestResult mann_whitney_u(std::span<const double> baseline, std::span<const double> candidate) {
+TestResult MannWhitneyU(std::span<const double> baseline, std::span<const double> candidate) {
   const char* fn = "mann_whitney_u";
-  const std::vector<double> xb = finite_sorted(baseline, "baseline", fn);
-  const std::vector<double> xc = finite_sorted(candidate, "candidate", fn);
+  const std::vector<double> xb = FiniteSorted(baseline, "baseline", fn);
+  const std::vector<double> xc = FiniteSorted(candidate, "candidate", fn);
   std::vector<double> pooled(xb);
   pooled.insert(pooled.end(), xc.begin(), xc.end());
-  const std::vector<double> ranks = average_ranks(pooled);
+  const std::vector<double> ranks = AverageRanks(pooled);
   double rank_sum = 0.0;
   for (std::size_t i = 0; i < xb.size(); ++i) rank_sum += ranks[i];
   const double nb = static_cast<double>(xb.size());
@@ -344,7 +344,7 @@ TestResult mann_whitney_u(std::span<const double> baseline, std::span<const doub
 
   TestResult r;
   r.statistic = rank_sum - nb * (nb + 1.0) / 2.0;
-  r.shift = percentile_of_sorted(xc, 50.0) - percentile_of_sorted(xb, 50.0);
+  r.shift = PercentileOfSorted(xc, 50.0) - PercentileOfSorted(xb, 50.0);
   const double u = std::max(r.statistic, nb * nc - r.statistic);
   const double sigma2 = nb * nc / 12.0 * ((n + 1.0) - tie_term / (n * (n - 1.0)));
   if (!(sigma2 > 0.0)) {
@@ -352,7 +352,7 @@ TestResult mann_whitney_u(std::span<const double> baseline, std::span<const doub
     return r;
   }
   const double z = (u - nb * nc / 2.0 - 0.5) / std::sqrt(sigma2);
-  r.p_value = std::min(1.0, two_sided_normal_tail(z));
+  r.p_value = std::min(1.0, TwoSidedNormalTail(z));
   return r;
 }
 

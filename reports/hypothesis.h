@@ -36,9 +36,9 @@ struct TestResult {
 //          [baseline_events, baseline_trials - baseline_events]].
 // When the pooled rate is 0 or 1 the campaigns cannot differ: z = 0, p = 1.
 // The normal approximation wants every expected count of that table >= 5;
-// use fisher_exact_test below otherwise.
-TestResult two_proportion_z_test(std::uint64_t baseline_events, std::uint64_t baseline_trials,
-                                 std::uint64_t candidate_events, std::uint64_t candidate_trials);
+// use FisherExactTest below otherwise.
+TestResult TwoProportionZTest(std::uint64_t baseline_events, std::uint64_t baseline_trials,
+                              std::uint64_t candidate_events, std::uint64_t candidate_trials);
 
 // Fisher's exact test on the same table, as
 // scipy.stats.fisher_exact(table, alternative="two-sided"). statistic is the
@@ -51,13 +51,13 @@ TestResult two_proportion_z_test(std::uint64_t baseline_events, std::uint64_t ba
 // tables whose probabilities differ by less than 1e-7 relative). The two
 // campaigns together may have at most 2^30 - 1 trials, because Boost's
 // hypergeometric distribution counts in 32-bit integers.
-TestResult fisher_exact_test(std::uint64_t baseline_events, std::uint64_t baseline_trials,
-                             std::uint64_t candidate_events, std::uint64_t candidate_trials);
+TestResult FisherExactTest(std::uint64_t baseline_events, std::uint64_t baseline_trials,
+                           std::uint64_t candidate_events, std::uint64_t candidate_trials);
 
 // Sample tests drop NaNs from each sample and throw ApiError if either sample
-// has no other value. shift is median(candidate) - median(baseline).
+// has no other value. shift is Median(candidate) - Median(baseline).
 
-// How ks_two_sample computes its p-value.
+// How KsTwoSample computes its p-value.
 enum class KsMethod {
   // exact when both samples have at most kKsExactMaxSize values, asymptotic
   // otherwise: the same rule as scipy.stats.ks_2samp's default
@@ -91,8 +91,8 @@ inline constexpr std::size_t kKsExactMaxSize = 10000;
 // candidate).statistic; the p-value is computed as method says. Ties in the
 // data are allowed in D, but both p-values assume continuous data, as
 // scipy's do.
-TestResult ks_two_sample(std::span<const double> baseline, std::span<const double> candidate,
-                         KsMethod method = KsMethod::automatic);
+TestResult KsTwoSample(std::span<const double> baseline, std::span<const double> candidate,
+                       KsMethod method = KsMethod::automatic);
 
 // Mann-Whitney U test with the normal approximation, tie correction and
 // continuity correction, as scipy.stats.mannwhitneyu(baseline, candidate,
@@ -102,6 +102,6 @@ TestResult ks_two_sample(std::span<const double> baseline, std::span<const doubl
 // - U), z = (U' - n_b n_c / 2 - 1/2) / sigma, sigma^2 = n_b n_c / 12 ((N + 1)
 // - sum(t^3 - t) / (N (N - 1))) over tie groups of size t, N = n_b + n_c, and
 // p_value = min(1, 2 (1 - Phi(z))); p_value is 1 when every value is tied.
-TestResult mann_whitney_u(std::span<const double> baseline, std::span<const double> candidate);
+TestResult MannWhitneyU(std::span<const double> baseline, std::span<const double> candidate);
 
 }  // namespace corridor::reports

@@ -136,7 +136,7 @@ void Draw(const TempDir& dir, const std::string& id, const std::string& title,
     out << script;
   }
   std::string error;
-  if (!run_gnuplot(dir.path(), script_path, error)) {
+  if (!RunGnuplot(dir.path(), script_path, error)) {
     set.notes.push_back(fmt::format("{}: not drawn ({})", title, error));
     return;
   }
@@ -160,8 +160,8 @@ void DistributionPlot(const TempDir& dir, const std::string& id, const std::stri
   }
   const std::size_t bins =
       std::clamp<std::size_t>(static_cast<std::size_t>(std::sqrt(finite.size())), 5, 50);
-  WriteHistogramData(dir.file(id + "_hist.dat"), histogram(finite, bins));
-  WriteCdfData(dir.file(id + "_cdf.dat"), empirical_cdf(finite));
+  WriteHistogramData(dir.file(id + "_hist.dat"), MakeHistogram(finite, bins));
+  WriteCdfData(dir.file(id + "_cdf.dat"), MakeEmpiricalCdf(finite));
   std::string s = Header(dir.file(id + ".svg"), 960, 400);
   s += "set multiplot layout 1,2\nunset key\n";
   std::string arrows;
@@ -354,8 +354,8 @@ void CdfCurves(const TempDir& dir, const std::string& id, const std::string& tit
     }
     for (const double v : finite) all_positive = all_positive && v > 0.0;
     const std::string file = dir.file(fmt::format("{}_{}.dat", id, k++));
-    WriteCdfData(file, empirical_cdf(finite));
-    const double p99 = percentiles(finite, std::vector<double>{99.0}).front();
+    WriteCdfData(file, MakeEmpiricalCdf(finite));
+    const double p99 = Percentiles(finite, std::vector<double>{99.0}).front();
     plot += fmt::format("{}{} using 1:2 with steps lw 2 title {}", plot.empty() ? "" : ", ",
                         Q(file), Q(fmt::format("{} (p99 {:.4g} s)", name, p99)));
   }
@@ -453,7 +453,7 @@ void CorridorPlot(const TempDir& dir, const Store& store, bool against_speed,
     }
     ys.push_back(&t.altitude_m);
   }
-  const Bands b = percentile_bands(xs, ys, 300);
+  const Bands b = PercentileBands(xs, ys, 300);
   if (b.grid.empty()) {
     set.notes.push_back(fmt::format("{}: not drawn (no trajectory samples)", title));
     return;
@@ -754,7 +754,7 @@ std::string ConstraintUnits(const std::string& c) {
 
 }  // namespace
 
-bool run_gnuplot(const std::string& dir, const std::string& script, std::string& error) {
+bool RunGnuplot(const std::string& dir, const std::string& script, std::string& error) {
   const char* env = std::getenv("CORRIDOR_GNUPLOT");
   const std::string program = env && *env ? env : "gnuplot";
   const std::string log = dir + "/gnuplot.log";
@@ -797,8 +797,8 @@ bool run_gnuplot(const std::string& dir, const std::string& script, std::string&
   return false;
 }
 
-Bands percentile_bands(const std::vector<const std::vector<double>*>& xs,
-                       const std::vector<const std::vector<double>*>& ys, std::size_t points) {
+Bands PercentileBands(const std::vector<const std::vector<double>*>& xs,
+                      const std::vector<const std::vector<double>*>& ys, std::size_t points) {
   // Keep, per trajectory, the samples whose x exceeds every earlier x (first
   // passage), so that x is strictly increasing.
   std::vector<std::vector<std::pair<double, double>>> curves;
@@ -836,7 +836,7 @@ Bands percentile_bands(const std::vector<const std::vector<double>*>& xs,
       values.push_back(a.second + std::clamp(w, 0.0, 1.0) * (z.second - a.second));
     }
     if (values.empty()) continue;
-    const std::vector<double> p = percentiles(values, percents);
+    const std::vector<double> p = Percentiles(values, percents);
     b.grid.push_back(g);
     b.p0.push_back(p[0]);
     b.p5.push_back(p[1]);
@@ -848,8 +848,8 @@ Bands percentile_bands(const std::vector<const std::vector<double>*>& xs,
   return b;
 }
 
-PlotSet render_plots(const Store& store, const Report& report,
-                     const std::vector<CorridorBoundary>& boundaries) {
+PlotSet RenderPlots(const Store& store, const Report& report,
+                    const std::vector<CorridorBoundary>& boundaries) {
   PlotSet set;
   TempDir dir;
   if (!dir.ok()) {
@@ -906,7 +906,7 @@ PlotSet render_plots(const Store& store, const Report& report,
         xs.push_back(&t.time_s);
         ys.push_back(&(t.*s.member));
       }
-      const Bands b = percentile_bands(xs, ys, 300);
+      const Bands b = PercentileBands(xs, ys, 300);
       BandsPlot(dir, std::string("history_") + s.constraint,
                 fmt::format("{} against time", s.label),
                 fmt::format("Percentile bands over {} stored trajectories, interpolated on a "

@@ -8,7 +8,7 @@
 // taken from the CORRIDOR_GNUPLOT environment variable when that is set.
 //
 // Plots are a convenience, not a result: when gnuplot is missing or fails,
-// render_plots returns the plots it could draw and one note per plot it could
+// RenderPlots returns the plots it could draw and one note per plot it could
 // not, and the report's numbers are unaffected.
 
 #include <string>
@@ -59,17 +59,17 @@ struct CorridorBoundary {
 // convergence of each probability and key percentile with the trial count,
 // and scatter plots of each margin and the miss distance against the
 // inputs with the largest rank-regression coefficients.
-PlotSet render_plots(const Store& store, const Report& report,
-                     const std::vector<CorridorBoundary>& boundaries = {});
+PlotSet RenderPlots(const Store& store, const Report& report,
+                    const std::vector<CorridorBoundary>& boundaries = {});
 
 // Runs gnuplot on `script` in directory `dir` and returns true on success;
 // `error` receives gnuplot's messages (or why it could not be started).
-bool run_gnuplot(const std::string& dir, const std::string& script, std::string& error);
+bool RunGnuplot(const std::string& dir, const std::string& script, std::string& error);
 
 // Percentile bands of series y(t) over a set of trajectories, on a common
 // grid. At each grid point, the trajectories still flying there (grid value
 // within their time span) are interpolated linearly and the band values are
-// the percentiles (numpy's linear rule) over them; points where none flies
+// the Percentiles (numpy's linear rule) over them; points where none flies
 // are dropped.
 struct Bands {
   std::vector<double> grid;
@@ -80,7 +80,7 @@ struct Bands {
 // Bands of y against x for each trajectory's (x_i, y_i) samples. x must be
 // increasing within a trajectory for the interpolation (time is); samples of
 // trajectories whose x is not increasing are used up to the first decrease.
-Bands percentile_bands(const std::vector<const std::vector<double>*>& xs,
-                       const std::vector<const std::vector<double>*>& ys, std::size_t points);
+Bands PercentileBands(const std::vector<const std::vector<double>*>& xs,
+                      const std::vector<const std::vector<double>*>& ys, std::size_t points);
 
 }  // namespace corridor::reports

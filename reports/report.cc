@@ -45,7 +45,7 @@ nlohmann::json SummaryJson(const MetricSummary& m) {
 std::vector<MetricSummary> Summaries(const std::vector<NumericColumn>& columns) {
   std::vector<MetricSummary> out;
   out.reserve(columns.size());
-  for (const NumericColumn& c : columns) out.push_back({c.name, c.units, summarize(c.values)});
+  for (const NumericColumn& c : columns) out.push_back({c.name, c.units, Summarize(c.values)});
   return out;
 }
 
@@ -150,11 +150,11 @@ std::optional<Footprint> ComputeFootprint(const Store& store, double probability
     f.downrange_km.push_back(f.east_km[i] * sh + f.north_km[i] * ch);
     f.crossrange_km.push_back(f.east_km[i] * ch - f.north_km[i] * sh);
   }
-  f.containment = containment_radii(f.east_km, f.north_km, std::vector<double>{0.5, 0.9, 0.99});
+  f.containment = ContainmentRadii(f.east_km, f.north_km, std::vector<double>{0.5, 0.9, 0.99});
   // Mardia's skewness costs n^2: above kMaxNormalityPoints the test runs on
   // an evenly spread subsample of that size.
   if (f.count <= kMaxNormalityPoints) {
-    f.normality = mardia_normality(f.east_km, f.north_km, 0.05);
+    f.normality = MardiaNormality(f.east_km, f.north_km, 0.05);
   } else {
     std::vector<double> east;
     std::vector<double> north;
@@ -163,7 +163,7 @@ std::optional<Footprint> ComputeFootprint(const Store& store, double probability
       east.push_back(f.east_km[i]);
       north.push_back(f.north_km[i]);
     }
-    f.normality = mardia_normality(east, north, 0.05);
+    f.normality = MardiaNormality(east, north, 0.05);
   }
   // Empirical contour: hull of the points nearest the mean in Mahalanobis
   // distance.
@@ -183,7 +183,7 @@ std::optional<Footprint> ComputeFootprint(const Store& store, double probability
     for (std::size_t k = 0; k < keep && k < by_distance.size(); ++k) {
       inner.emplace_back(f.east_km[by_distance[k].second], f.north_km[by_distance[k].second]);
     }
-    f.contour_km = convex_hull(std::move(inner));
+    f.contour_km = ConvexHull(std::move(inner));
     if (f.contour_km.size() < 3) f.contour_km.clear();
   }
   return f;
@@ -315,7 +315,7 @@ std::optional<SobolAnalysis> AnalyseSaltelli(const Store& store, double confiden
     }
     out.groups_used = f.a.size();
     if (out.groups_used < 2) continue;
-    out.indices = sobol_indices(f, options);
+    out.indices = EstimateSobolIndices(f, options);
     a.outputs.push_back(std::move(out));
   }
   if (a.outputs.empty()) {
@@ -331,11 +331,11 @@ std::optional<SobolAnalysis> AnalyseSaltelli(const Store& store, double confiden
 
 }  // namespace
 
-bool constraint_held(const Store& store, const std::string& constraint, std::size_t row) {
+bool ConstraintHeld(const Store& store, const std::string& constraint, std::size_t row) {
   if (store.status[row] != 0) return false;
   if (constraint == "all") {
     for (const char* c : kConstraintNames) {
-      if (!constraint_held(store, c, row)) return false;
+      if (!ConstraintHeld(store, c, row)) return false;
     }
     return true;
   }
@@ -344,7 +344,7 @@ bool constraint_held(const Store& store, const std::string& constraint, std::siz
   return margin->values[row] >= 0.0;  // false for NaN
 }
 
-bool percentile_supported(double percent, std::size_t count) {
+bool PercentileSupported(double percent, std::size_t count) {
   const double n = static_cast<double>(count);
   return n * percent / 100.0 >= 1.0 && n * (1.0 - percent / 100.0) >= 1.0;
 }
@@ -363,37 +363,37 @@ const ConstraintResult* Report::constraint(const std::string& name) const {
   return nullptr;
 }
 
-std::string rerun_command(const std::string& store_path, std::int64_t trial_index) {
+std::string RerunCommand(const std::string& store_path, std::int64_t trial_index) {
   return fmt::format("corridor rerun {} --trial {}", ShellQuote(store_path), trial_index);
 }
 
-ConstraintResult constraint_result(const Store& store, const std::string& constraint,
-                                   double confidence, double target_probability) {
+ConstraintResult EvaluateConstraint(const Store& store, const std::string& constraint,
+                                    double confidence, double target_probability) {
   ConstraintResult r;
   r.name = constraint;
   r.limit = store.limit(constraint);
   r.trials = store.trials();
   for (std::size_t i = 0; i < store.trials(); ++i) {
-    if (constraint_held(store, constraint, i)) ++r.held;
+    if (ConstraintHeld(store, constraint, i)) ++r.held;
   }
   const std::uint64_t not_held = r.trials - r.held;
   if (r.trials > 0) {
     r.probability = static_cast<double>(r.held) / static_cast<double>(r.trials);
-    r.interval = clopper_pearson(r.held, r.trials, confidence);
-    r.lower_one_sided = clopper_pearson_lower(r.held, r.trials, confidence);
+    r.interval = ClopperPearson(r.held, r.trials, confidence);
+    r.lower_one_sided = ClopperPearsonLower(r.held, r.trials, confidence);
   } else {
     r.probability = kNaN;
     r.interval = {0.0, 1.0};
     r.lower_one_sided = 0.0;
   }
   r.demonstrated = r.trials > 0 && r.lower_one_sided >= target_probability;
-  r.trials_needed_no_failures = demonstration_trials(target_probability, confidence, 0);
-  r.trials_needed = demonstration_trials(target_probability, confidence, not_held);
-  r.additional_trials = additional_trials(r.trials, not_held, target_probability, confidence);
+  r.trials_needed_no_failures = DemonstrationTrials(target_probability, confidence, 0);
+  r.trials_needed = DemonstrationTrials(target_probability, confidence, not_held);
+  r.additional_trials = AdditionalTrials(r.trials, not_held, target_probability, confidence);
   return r;
 }
 
-Report build_report(const Store& store, const ReportOptions& options) {
+Report BuildReport(const Store& store, const ReportOptions& options) {
   if (!(options.confidence > 0.0 && options.confidence < 1.0)) {
     throw InputError("command line", 0, "--confidence",
                      "expected a confidence strictly between 0 and 1 (for example 0.95)");
@@ -419,10 +419,10 @@ Report build_report(const Store& store, const ReportOptions& options) {
 
   for (const char* c : kConstraintNames) {
     report.constraints.push_back(
-        constraint_result(store, c, options.confidence, options.target_probability));
+        EvaluateConstraint(store, c, options.confidence, options.target_probability));
   }
   report.constraints.push_back(
-      constraint_result(store, "all", options.confidence, options.target_probability));
+      EvaluateConstraint(store, "all", options.confidence, options.target_probability));
 
   // Failures grouped by status and reason.
   std::map<std::pair<std::int64_t, std::string>, FailureGroup> groups;
@@ -457,7 +457,7 @@ Report build_report(const Store& store, const ReportOptions& options) {
     for (std::size_t k = 0; k < rows.size() && k < options.worst_trials; ++k) {
       const std::size_t i = rows[k];
       w.trials.push_back({store.trial_index[i], margin->values[i], store.status[i],
-                          rerun_command(store.path, store.trial_index[i])});
+                          RerunCommand(store.path, store.trial_index[i])});
     }
     report.worst.push_back(std::move(w));
   }
@@ -467,7 +467,7 @@ Report build_report(const Store& store, const ReportOptions& options) {
     const std::string name = std::string("margin_") + c;
     const NumericColumn* margin = store.find(name);
     for (const NumericColumn& input : store.inputs) {
-      report.correlations.push_back({name, input.name, spearman(margin->values, input.values)});
+      report.correlations.push_back({name, input.name, Spearman(margin->values, input.values)});
     }
   }
 
@@ -514,7 +514,7 @@ Report build_report(const Store& store, const ReportOptions& options) {
     for (std::size_t k = 0; k < rows.size() && k < options.worst_trials; ++k) {
       const std::size_t i = rows[k];
       report.worst_miss.trials.push_back({store.trial_index[i], miss->values[i], store.status[i],
-                                          rerun_command(store.path, store.trial_index[i])});
+                                          RerunCommand(store.path, store.trial_index[i])});
     }
   }
 
@@ -527,8 +527,8 @@ Report build_report(const Store& store, const ReportOptions& options) {
     if (miss != nullptr) outputs.push_back("miss_distance_m");
     for (const std::string& name : outputs) {
       const NumericColumn* y = store.find(name);
-      report.sensitivity.push_back({name, standardized_regression(y->values, x, false),
-                                    standardized_regression(y->values, x, true)});
+      report.sensitivity.push_back({name, StandardizedRegression(y->values, x, false),
+                                    StandardizedRegression(y->values, x, true)});
     }
     std::vector<std::string> outcomes(std::begin(kConstraintNames), std::end(kConstraintNames));
     outcomes.push_back("all");
@@ -538,11 +538,10 @@ Report build_report(const Store& store, const ReportOptions& options) {
       for (std::size_t i = 0; i < store.trials(); ++i) {
         held[i] = outcome == "miss" ? (store.status[i] == 0 &&
                                        miss->values[i] <= Attainability{}.miss_threshold_m)
-                                    : constraint_held(store, outcome, i);
+                                    : ConstraintHeld(store, outcome, i);
       }
       for (const NumericColumn& input : store.inputs) {
-        report.filtering.push_back(
-            {outcome, input.name, monte_carlo_filtering(input.values, held)});
+        report.filtering.push_back({outcome, input.name, MonteCarloFiltering(input.values, held)});
       }
     }
   }
@@ -561,8 +560,8 @@ Report build_report(const Store& store, const ReportOptions& options) {
       std::size_t held = 0;
       std::size_t row = 0;
       for (const std::size_t n : cv.trials) {
-        for (; row < n; ++row) held += constraint_held(store, name, row) ? 1u : 0u;
-        const Interval ci = clopper_pearson(held, n, options.confidence);
+        for (; row < n; ++row) held += ConstraintHeld(store, name, row) ? 1u : 0u;
+        const Interval ci = ClopperPearson(held, n, options.confidence);
         series.value.push_back(static_cast<double>(held) / static_cast<double>(n));
         series.lower.push_back(ci.lower);
         series.upper.push_back(ci.upper);
@@ -585,7 +584,7 @@ Report build_report(const Store& store, const ReportOptions& options) {
           if (!std::isnan(column->values[i])) prefix.push_back(column->values[i]);
         }
         series.value.push_back(
-            prefix.empty() ? kNaN : percentiles(prefix, std::vector<double>{percent}).front());
+            prefix.empty() ? kNaN : Percentiles(prefix, std::vector<double>{percent}).front());
       }
       cv.percentiles.push_back(std::move(series));
     }
@@ -594,7 +593,7 @@ Report build_report(const Store& store, const ReportOptions& options) {
   return report;
 }
 
-nlohmann::json report_json(const Report& report) {
+nlohmann::json ReportJson(const Report& report) {
   nlohmann::json j;
   j["trials"] = report.trials;
   j["failed"] = report.failed;
@@ -844,7 +843,7 @@ std::string CsvText(const std::string& s) {
 
 }  // namespace
 
-void write_trials_csv(const Store& store, std::ostream& out) {
+void WriteTrialsCsv(const Store& store, std::ostream& out) {
   std::vector<const NumericColumn*> numeric;
   for (const NumericColumn& c : store.columns) {
     if (c.name != "trial_index" && c.name != "status") numeric.push_back(&c);

@@ -2,7 +2,7 @@
 // The numbers of `corridor report`: metric summaries, constraint-satisfaction
 // probabilities with Clopper-Pearson bounds, demonstration sample sizes,
 // failures by reason, the worst trials, rank correlations of margins with the
-// sampled inputs and the terminal footprint. report_json renders them in the
+// sampled inputs and the terminal footprint. ReportJson renders them in the
 // shape architecture.md ("Report numbers") gives, plus documented extras
 // (reports/README.md).
 //
@@ -65,10 +65,10 @@ struct ConstraintResult {
   // True when lower_one_sided >= target probability.
   bool demonstrated = false;
   // Trials needed to demonstrate the target with no failure at all
-  // (demonstration_trials(target, confidence, 0)).
+  // (DemonstrationTrials(target, confidence, 0)).
   std::uint64_t trials_needed_no_failures = 0;
   // Trials needed with the failures observed so far, if every further trial
-  // holds (demonstration_trials(target, confidence, trials - held)).
+  // holds (DemonstrationTrials(target, confidence, trials - held)).
   std::uint64_t trials_needed = 0;
   // trials_needed - trials, or 0 when demonstrated already.
   std::uint64_t additional_trials = 0;
@@ -244,7 +244,7 @@ struct DispersionRow {
 // statistics: n p / 100 >= 1 and n (1 - p / 100) >= 1. An unsupported
 // percentile (the 99.865th of 24 values) is the sample's extreme value, not
 // an estimate.
-bool percentile_supported(double percent, std::size_t count);
+bool PercentileSupported(double percent, std::size_t count);
 
 struct Report {
   ReportOptions options;
@@ -297,32 +297,32 @@ struct Report {
 
 // Computes the report. Throws InputError (field --confidence) when the
 // confidence or target probability is not strictly between 0 and 1.
-Report build_report(const Store& store, const ReportOptions& options = {});
+Report BuildReport(const Store& store, const ReportOptions& options = {});
 
 // Whether `constraint` (heat_rate, dynamic_pressure, normal_load or all) held
 // in row `row` of the store, by the rule at the top of this file. Throws
 // ApiError for another name.
-bool constraint_held(const Store& store, const std::string& constraint, std::size_t row);
+bool ConstraintHeld(const Store& store, const std::string& constraint, std::size_t row);
 
 // The constraint result for one constraint of a store (heat_rate,
 // dynamic_pressure, normal_load or all) at the given confidence and target.
-ConstraintResult constraint_result(const Store& store, const std::string& constraint,
-                                   double confidence, double target_probability);
+ConstraintResult EvaluateConstraint(const Store& store, const std::string& constraint,
+                                    double confidence, double target_probability);
 
 // The report as JSON: the contract's keys (trials, failed, confidence,
 // metrics, constraints) and the extras documented in reports/README.md.
 // Non-finite numbers are written as null.
-nlohmann::json report_json(const Report& report);
+nlohmann::json ReportJson(const Report& report);
 
 // The trial table as CSV: a header row, then one row per trial with
 // trial_index, status, failure_reason, every other numeric /trials column by
 // name and every input as inputs/<name>. Numbers are written with 17
 // significant digits (they read back to the same double), NaN as "nan";
 // failure reasons are quoted when they need it (RFC 4180).
-void write_trials_csv(const Store& store, std::ostream& out);
+void WriteTrialsCsv(const Store& store, std::ostream& out);
 
 // "corridor rerun STORE --trial K", with the store path quoted for a POSIX
 // shell when it needs quoting.
-std::string rerun_command(const std::string& store_path, std::int64_t trial_index);
+std::string RerunCommand(const std::string& store_path, std::int64_t trial_index);
 
 }  // namespace corridor::reports

@@ -45,9 +45,8 @@ double Cross(const std::pair<double, double>& o, const std::pair<double, double>
 
 }  // namespace
 
-RegressionResult standardized_regression(std::span<const double> y,
-                                         const std::vector<std::span<const double>>& x,
-                                         bool ranks) {
+RegressionResult StandardizedRegression(std::span<const double> y,
+                                        const std::vector<std::span<const double>>& x, bool ranks) {
   for (const auto& column : x) {
     if (column.size() != y.size()) {
       throw ApiError("standardized_regression: an input column's length differs from y's");
@@ -67,7 +66,7 @@ RegressionResult standardized_regression(std::span<const double> y,
     std::vector<double> out;
     out.reserve(rows.size());
     for (const std::size_t i : rows) out.push_back(v[i]);
-    return rank ? average_ranks(out) : out;
+    return rank ? AverageRanks(out) : out;
   };
   if (rows.size() < x.size() + 2) return r;
   const std::vector<double> yv = take(y, ranks);
@@ -104,8 +103,7 @@ RegressionResult standardized_regression(std::span<const double> y,
   return r;
 }
 
-FilteringResult monte_carlo_filtering(std::span<const double> input,
-                                      const std::vector<bool>& held) {
+FilteringResult MonteCarloFiltering(std::span<const double> input, const std::vector<bool>& held) {
   if (input.size() != held.size()) {
     throw ApiError("monte_carlo_filtering: input and held have different lengths");
   }
@@ -120,13 +118,13 @@ FilteringResult monte_carlo_filtering(std::span<const double> input,
   f.broke = b.size();
   f.ks = {kNaN, kNaN, kNaN};
   if (a.empty() || b.empty()) return f;
-  f.ks = ks_two_sample(a, b);
+  f.ks = KsTwoSample(a, b);
   return f;
 }
 
-std::vector<ContainmentRadius> containment_radii(std::span<const double> x,
-                                                 std::span<const double> y,
-                                                 std::span<const double> probabilities) {
+std::vector<ContainmentRadius> ContainmentRadii(std::span<const double> x,
+                                                std::span<const double> y,
+                                                std::span<const double> probabilities) {
   for (const double p : probabilities) {
     if (!(p > 0.0 && p < 1.0)) {
       throw ApiError("containment_radii: a probability is not strictly between 0 and 1");
@@ -141,12 +139,12 @@ std::vector<ContainmentRadius> containment_radii(std::span<const double> x,
   std::sort(radius.begin(), radius.end());
   const double n = static_cast<double>(radius.size());
   for (const double p : probabilities) {
-    out.push_back({p, percentile_of_sorted(radius, 100.0 * p), n * (1.0 - p) >= 1.0});
+    out.push_back({p, PercentileOfSorted(radius, 100.0 * p), n * (1.0 - p) >= 1.0});
   }
   return out;
 }
 
-NormalityTest mardia_normality(std::span<const double> x, std::span<const double> y, double level) {
+NormalityTest MardiaNormality(std::span<const double> x, std::span<const double> y, double level) {
   if (!(level > 0.0 && level < 1.0)) {
     throw ApiError("mardia_normality: level is not strictly between 0 and 1");
   }
@@ -215,7 +213,7 @@ NormalityTest mardia_normality(std::span<const double> x, std::span<const double
   return t;
 }
 
-std::vector<std::pair<double, double>> convex_hull(std::vector<std::pair<double, double>> points) {
+std::vector<std::pair<double, double>> ConvexHull(std::vector<std::pair<double, double>> points) {
   std::erase_if(points, [](const std::pair<double, double>& q) {
     return !std::isfinite(q.first) || !std::isfinite(q.second);
   });

@@ -3,21 +3,21 @@
 // inputs drive a margin or the miss distance, and how the terminal points
 // scatter about the target.
 //
-//  - standardized_regression: ordinary least squares of y on the inputs with
+//  - StandardizedRegression: ordinary least squares of y on the inputs with
 //    an intercept, reported as standardized regression coefficients
 //    SRC_j = b_j sd(x_j) / sd(y) with the coefficient of determination R^2;
 //    with ranks = true every column is first replaced by its average ranks
 //    (SRRC, the rank regression of Saltelli et al.).
-//  - monte_carlo_filtering: the two-sample Kolmogorov-Smirnov distance and
+//  - MonteCarloFiltering: the two-sample Kolmogorov-Smirnov distance and
 //    p-value between an input's values in the trials where a limit held and
-//    in those where it broke (ks_two_sample, KsMethod::automatic).
-//  - containment_radii: radii about the target that hold a given fraction of
+//    in those where it broke (KsTwoSample, KsMethod::automatic).
+//  - ContainmentRadii: radii about the target that hold a given fraction of
 //    the terminal points (numpy's linear percentile of the radial distance);
 //    the 50 % radius is the circular error probable (CEP).
-//  - mardia_normality: Mardia's multivariate skewness and kurtosis tests of
+//  - MardiaNormality: Mardia's multivariate skewness and kurtosis tests of
 //    bivariate normality, used to decide whether a normal covariance
 //    ellipse may describe the footprint.
-//  - convex_hull: the hull that draws an empirical footprint contour.
+//  - ConvexHull: the hull that draws an empirical footprint contour.
 //
 // Each function documents the numpy/scipy computation it reproduces;
 // scripts/reports/make_reference.py writes the reference data the tests use.
@@ -47,21 +47,21 @@ struct RegressionResult {
 // each slope by std(x_j) / std(y); with ranks the columns are first replaced
 // by scipy.stats.rankdata over the complete rows. Throws ApiError when a
 // column's length differs from y's.
-RegressionResult standardized_regression(std::span<const double> y,
-                                         const std::vector<std::span<const double>>& x, bool ranks);
+RegressionResult StandardizedRegression(std::span<const double> y,
+                                        const std::vector<std::span<const double>>& x, bool ranks);
 
 struct FilteringResult {
   // Values (non-NaN) of the input in trials that held and that broke.
   std::size_t held = 0;
   std::size_t broke = 0;
   // scipy.stats.ks_2samp(held_values, broke_values): statistic D, p-value,
-  // and shift = median(broke) - median(held). NaN when a group is empty.
+  // and shift = Median(broke) - Median(held). NaN when a group is empty.
   TestResult ks;
 };
 
 // Monte Carlo filtering of one input by the per-trial outcome `held` (same
 // length as input; throws ApiError otherwise). NaN inputs are left out.
-FilteringResult monte_carlo_filtering(std::span<const double> input, const std::vector<bool>& held);
+FilteringResult MonteCarloFiltering(std::span<const double> input, const std::vector<bool>& held);
 
 struct ContainmentRadius {
   double probability = 0.0;  // e.g. 0.5 (CEP), 0.9, 0.99
@@ -77,9 +77,9 @@ struct ContainmentRadius {
 // points (x_i, y_i); non-finite points are left out. Empty when no point is
 // finite. Throws ApiError when the lengths differ or a probability is not in
 // (0, 1).
-std::vector<ContainmentRadius> containment_radii(std::span<const double> x,
-                                                 std::span<const double> y,
-                                                 std::span<const double> probabilities);
+std::vector<ContainmentRadius> ContainmentRadii(std::span<const double> x,
+                                                std::span<const double> y,
+                                                std::span<const double> probabilities);
 
 struct NormalityTest {
   std::size_t count = 0;
@@ -103,13 +103,13 @@ struct NormalityTest {
 // normal is true when both p-values are >= level. Fewer than 3 points or a
 // singular covariance give NaN statistics and normal = false. Throws ApiError
 // when the lengths differ or level is not in (0, 1).
-NormalityTest mardia_normality(std::span<const double> x, std::span<const double> y,
-                               double level = 0.05);
+NormalityTest MardiaNormality(std::span<const double> x, std::span<const double> y,
+                              double level = 0.05);
 
 // The convex hull of the points, counter-clockwise from the leftmost (then
 // lowest) point, without repeating it and without collinear points on the
 // edges (Andrew's monotone chain). Non-finite and repeated points are
 // ignored; fewer than three distinct points are returned as they are.
-std::vector<std::pair<double, double>> convex_hull(std::vector<std::pair<double, double>> points);
+std::vector<std::pair<double, double>> ConvexHull(std::vector<std::pair<double, double>> points);
 
 }  // namespace corridor::reports

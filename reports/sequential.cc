@@ -21,8 +21,8 @@ void CheckProbability(double p, const char* what) {
 
 }  // namespace
 
-double log_mixture_martingale(std::uint64_t held, std::uint64_t trials, double p, double a,
-                              double b) {
+double LogMixtureMartingale(std::uint64_t held, std::uint64_t trials, double p, double a,
+                            double b) {
   CheckProbability(p, "p");
   if (held > trials) throw ApiError("log_mixture_martingale: held exceeds trials");
   if (!(a > 0.0 && b > 0.0)) throw ApiError("log_mixture_martingale: a and b must be positive");
@@ -31,13 +31,13 @@ double log_mixture_martingale(std::uint64_t held, std::uint64_t trials, double p
   return LogBeta(a + k, b + f) - LogBeta(a, b) - k * std::log(p) - f * std::log1p(-p);
 }
 
-Interval mixture_confidence_interval(std::uint64_t held, std::uint64_t trials, double alpha,
-                                     double a, double b) {
+Interval MixtureConfidenceInterval(std::uint64_t held, std::uint64_t trials, double alpha, double a,
+                                   double b) {
   CheckProbability(alpha, "alpha");
   const double threshold = -std::log(alpha);
   const double phat =
       trials == 0 ? a / (a + b) : static_cast<double>(held) / static_cast<double>(trials);
-  auto inside = [&](double p) { return log_mixture_martingale(held, trials, p, a, b) < threshold; };
+  auto inside = [&](double p) { return LogMixtureMartingale(held, trials, p, a, b) < threshold; };
   // Bisection between a point known inside (near phat) and one outside (or
   // the end of [0, 1]).
   auto edge = [&](double in, double out) {
@@ -58,7 +58,7 @@ Interval mixture_confidence_interval(std::uint64_t held, std::uint64_t trials, d
   return r;
 }
 
-const char* to_string(SequentialDecision decision) {
+const char* ToString(SequentialDecision decision) {
   switch (decision) {
     case SequentialDecision::holds:
       return "holds";

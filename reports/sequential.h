@@ -47,19 +47,18 @@ namespace corridor::reports {
 
 // ln M_n(p) above, computed with lgamma. Throws ApiError unless 0 < p < 1,
 // held <= trials and a, b > 0.
-double log_mixture_martingale(std::uint64_t held, std::uint64_t trials, double p, double a,
-                              double b);
+double LogMixtureMartingale(std::uint64_t held, std::uint64_t trials, double p, double a, double b);
 
 // The confidence sequence's interval {p : M_n(p) < 1/alpha} after trials
 // trials with held held, by bisection to 1e-12 (the set is an interval that
-// contains held / trials). Throws ApiError as log_mixture_martingale and
+// contains held / trials). Throws ApiError as LogMixtureMartingale and
 // unless 0 < alpha < 1.
-Interval mixture_confidence_interval(std::uint64_t held, std::uint64_t trials, double alpha,
-                                     double a, double b);
+Interval MixtureConfidenceInterval(std::uint64_t held, std::uint64_t trials, double alpha, double a,
+                                   double b);
 
 enum class SequentialDecision { undecided, holds, fails };
 
-const char* to_string(SequentialDecision decision);
+const char* ToString(SequentialDecision decision);
 
 // One probability criterion followed trial by trial.
 class SequentialCriterion {

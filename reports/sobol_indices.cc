@@ -52,7 +52,7 @@ Estimates Estimate(const SaltelliOutputs& y, const std::vector<std::size_t>& row
 
 }  // namespace
 
-SobolIndices sobol_indices(const SaltelliOutputs& outputs, const SobolOptions& options) {
+SobolIndices EstimateSobolIndices(const SaltelliOutputs& outputs, const SobolOptions& options) {
   const std::size_t n = outputs.a.size();
   if (outputs.b.size() != n) {
     throw ApiError(fmt::format("sobol_indices: f(A) has {} rows and f(B) {}", n, outputs.b.size()));
@@ -113,7 +113,7 @@ SobolIndices sobol_indices(const SaltelliOutputs& outputs, const SobolOptions& o
   const auto interval = [&](double estimate, const std::vector<double>& resampled) {
     SobolIndex s{estimate, kNaN, kNaN};
     if (!resampled.empty()) {
-      const std::vector<double> bounds = percentiles(resampled, percents);
+      const std::vector<double> bounds = Percentiles(resampled, percents);
       s.lower = bounds[0];
       s.upper = bounds[1];
     }

@@ -65,6 +65,6 @@ struct SobolIndices {
 // The indices and their bootstrap intervals. Throws ApiError when the
 // vectors' lengths differ, ab is empty, a value is not finite, or an option
 // is out of range (no resamples, confidence outside (0, 1)).
-SobolIndices sobol_indices(const SaltelliOutputs& outputs, const SobolOptions& options = {});
+SobolIndices EstimateSobolIndices(const SaltelliOutputs& outputs, const SobolOptions& options = {});
 
 }  // namespace corridor::reports

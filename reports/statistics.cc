@@ -16,7 +16,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The non-NaN values of values, sorted in non-decreasing order.
-std::vector<double> sorted_without_nan(std::span<const double> values) {
+std::vector<double> SortedWithoutNan(std::span<const double> values) {
   std::vector<double> kept;
   kept.reserve(values.size());
   for (double v : values) {
@@ -26,7 +26,7 @@ std::vector<double> sorted_without_nan(std::span<const double> values) {
   return kept;
 }
 
-void check_percent(double percent) {
+void CheckPercent(double percent) {
   if (!(percent >= 0.0 && percent <= 100.0)) {
     throw ApiError("percentile: percent must be within [0, 100], got " + std::to_string(percent));
   }
@@ -34,7 +34,7 @@ void check_percent(double percent) {
 
 // The arithmetic mean of a non-empty sample, refined by a second pass: the
 // mean of the residuals about the first estimate corrects its rounding error.
-double stable_mean(std::span<const double> values) {
+double StableMean(std::span<const double> values) {
   const double n = static_cast<double>(values.size());
   double first = 0.0;
   for (double v : values) first += v;
@@ -47,9 +47,9 @@ double stable_mean(std::span<const double> values) {
 
 // Pearson correlation of two equally long samples with at least two values;
 // NaN when either sample is constant. The result is clamped to [-1, 1].
-double pearson(std::span<const double> x, std::span<const double> y) {
-  const double mx = stable_mean(x);
-  const double my = stable_mean(y);
+double Pearson(std::span<const double> x, std::span<const double> y) {
+  const double mx = StableMean(x);
+  const double my = StableMean(y);
   double sxx = 0.0;
   double syy = 0.0;
   double sxy = 0.0;
@@ -64,12 +64,12 @@ double pearson(std::span<const double> x, std::span<const double> y) {
   return std::clamp(sxy / std::sqrt(sxx * syy), -1.0, 1.0);
 }
 
-bool all_equal(std::span<const double> values) {
+bool AllEqual(std::span<const double> values) {
   return std::all_of(values.begin(), values.end(), [&](double v) { return v == values.front(); });
 }
 
 // Counts values into the bins of hist.edges (already set and valid).
-void fill_bins(std::span<const double> values, Histogram& hist) {
+void FillBins(std::span<const double> values, Histogram& hist) {
   hist.counts.assign(hist.edges.size() - 1, 0);
   const double first = hist.edges.front();
   const double last = hist.edges.back();
@@ -90,8 +90,8 @@ void fill_bins(std::span<const double> values, Histogram& hist) {
 
 }  // namespace
 
-double percentile_of_sorted(std::span<const double> sorted, double percent) {
-  check_percent(percent);
+double PercentileOfSorted(std::span<const double> sorted, double percent) {
+  CheckPercent(percent);
   if (sorted.empty()) throw ApiError("percentile: the sample has no values");
   const std::size_t n = sorted.size();
   const double h = static_cast<double>(n - 1) * (percent / 100.0);
@@ -108,25 +108,25 @@ double percentile_of_sorted(std::span<const double> sorted, double percent) {
   return t < 0.5 ? a + diff * t : b - diff * (1.0 - t);
 }
 
-std::vector<double> percentiles(std::span<const double> values, std::span<const double> percents) {
-  for (double p : percents) check_percent(p);
-  const std::vector<double> sorted = sorted_without_nan(values);
+std::vector<double> Percentiles(std::span<const double> values, std::span<const double> percents) {
+  for (double p : percents) CheckPercent(p);
+  const std::vector<double> sorted = SortedWithoutNan(values);
   if (sorted.empty()) throw ApiError("percentiles: the sample has no non-NaN values");
   std::vector<double> result;
   result.reserve(percents.size());
-  for (double p : percents) result.push_back(percentile_of_sorted(sorted, p));
+  for (double p : percents) result.push_back(PercentileOfSorted(sorted, p));
   return result;
 }
 
-double median(std::span<const double> values) {
-  const std::vector<double> sorted = sorted_without_nan(values);
+double Median(std::span<const double> values) {
+  const std::vector<double> sorted = SortedWithoutNan(values);
   if (sorted.empty()) throw ApiError("median: the sample has no non-NaN values");
-  return percentile_of_sorted(sorted, 50.0);
+  return PercentileOfSorted(sorted, 50.0);
 }
 
-SampleSummary summarize(std::span<const double> values, std::span<const double> percents) {
-  for (double p : percents) check_percent(p);
-  const std::vector<double> sorted = sorted_without_nan(values);
+SampleSummary Summarize(std::span<const double> values, std::span<const double> percents) {
+  for (double p : percents) CheckPercent(p);
+  const std::vector<double> sorted = SortedWithoutNan(values);
   SampleSummary s;
   s.count = sorted.size();
   s.nan_count = values.size() - sorted.size();
@@ -138,7 +138,7 @@ SampleSummary summarize(std::span<const double> values, std::span<const double> 
   }
   s.min = sorted.front();
   s.max = sorted.back();
-  s.mean = stable_mean(sorted);
+  s.mean = StableMean(sorted);
   if (s.count < 2 || !std::isfinite(s.mean)) {
     s.std = kNaN;
   } else {
@@ -155,11 +155,11 @@ SampleSummary summarize(std::span<const double> values, std::span<const double> 
     const double variance = (squares - residual * residual / n) / (n - 1.0);
     s.std = std::sqrt(std::max(variance, 0.0));
   }
-  for (double p : percents) s.percentiles.push_back({p, percentile_of_sorted(sorted, p)});
+  for (double p : percents) s.percentiles.push_back({p, PercentileOfSorted(sorted, p)});
   return s;
 }
 
-std::vector<double> average_ranks(std::span<const double> values) {
+std::vector<double> AverageRanks(std::span<const double> values) {
   const std::size_t n = values.size();
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
@@ -181,7 +181,7 @@ std::vector<double> average_ranks(std::span<const double> values) {
   return ranks;
 }
 
-RankCorrelation spearman(std::span<const double> x, std::span<const double> y) {
+RankCorrelation Spearman(std::span<const double> x, std::span<const double> y) {
   if (x.size() != y.size()) {
     throw ApiError("spearman: x has " + std::to_string(x.size()) + " values but y has " +
                    std::to_string(y.size()));
@@ -197,11 +197,11 @@ RankCorrelation spearman(std::span<const double> x, std::span<const double> y) {
   }
   RankCorrelation r;
   r.count = kx.size();
-  if (r.count < 2 || all_equal(kx) || all_equal(ky)) {
+  if (r.count < 2 || AllEqual(kx) || AllEqual(ky)) {
     r.rho = r.p_value = kNaN;
     return r;
   }
-  r.rho = pearson(average_ranks(kx), average_ranks(ky));
+  r.rho = Pearson(AverageRanks(kx), AverageRanks(ky));
   if (r.count == 2) {
     r.p_value = kNaN;
   } else if (std::abs(r.rho) == 1.0) {
@@ -223,8 +223,8 @@ double EmpiricalCdf::operator()(double x) const {
   return probabilities[static_cast<std::size_t>(upper - values.begin()) - 1];
 }
 
-EmpiricalCdf empirical_cdf(std::span<const double> values) {
-  const std::vector<double> sorted = sorted_without_nan(values);
+EmpiricalCdf MakeEmpiricalCdf(std::span<const double> values) {
+  const std::vector<double> sorted = SortedWithoutNan(values);
   EmpiricalCdf cdf;
   cdf.count = sorted.size();
   cdf.nan_count = values.size() - sorted.size();
@@ -238,7 +238,7 @@ EmpiricalCdf empirical_cdf(std::span<const double> values) {
   return cdf;
 }
 
-Histogram histogram(std::span<const double> values, std::size_t bins) {
+Histogram MakeHistogram(std::span<const double> values, std::size_t bins) {
   if (bins == 0) throw ApiError("histogram: the number of bins must be at least 1");
   double lo = std::numeric_limits<double>::infinity();
   double hi = -std::numeric_limits<double>::infinity();
@@ -262,11 +262,11 @@ Histogram histogram(std::span<const double> values, std::size_t bins) {
   const double step = (hi - lo) / static_cast<double>(bins);
   for (std::size_t i = 0; i < bins; ++i) hist.edges[i] = static_cast<double>(i) * step + lo;
   hist.edges[bins] = hi;
-  fill_bins(values, hist);
+  FillBins(values, hist);
   return hist;
 }
 
-Histogram histogram(std::span<const double> values, std::span<const double> edges) {
+Histogram MakeHistogram(std::span<const double> values, std::span<const double> edges) {
   if (edges.size() < 2) throw ApiError("histogram: at least two bin edges are needed");
   for (std::size_t i = 0; i < edges.size(); ++i) {
     if (!std::isfinite(edges[i])) throw ApiError("histogram: bin edges must be finite");
@@ -276,7 +276,7 @@ Histogram histogram(std::span<const double> values, std::span<const double> edge
   }
   Histogram hist;
   hist.edges.assign(edges.begin(), edges.end());
-  fill_bins(values, hist);
+  FillBins(values, hist);
   return hist;
 }
 

@@ -45,10 +45,10 @@ struct SampleSummary {
 
 // Summarizes values, ignoring NaNs. The mean and standard deviation use a
 // corrected two-pass algorithm, so that a large common offset does not cost
-// precision. Percentiles are as percentile_of_sorted below. An empty sample
+// precision. Percentiles are as PercentileOfSorted below. An empty sample
 // (or one that is all NaN) is allowed and gives count 0. Throws ApiError if a
 // requested percent is outside [0, 100] or NaN.
-SampleSummary summarize(std::span<const double> values,
+SampleSummary Summarize(std::span<const double> values,
                         std::span<const double> percents = kReportPercentiles);
 
 // The percent-th percentile (percent in [0, 100]) of values that are already
@@ -59,21 +59,21 @@ SampleSummary summarize(std::span<const double> values,
 // x[floor(h) + 1] at fraction h - floor(h). Throws ApiError if sorted is empty
 // or percent is outside [0, 100]. The sort order is the caller's contract and
 // is not checked.
-double percentile_of_sorted(std::span<const double> sorted, double percent);
+double PercentileOfSorted(std::span<const double> sorted, double percent);
 
 // The percentiles of values at each of percents, ignoring NaNs; equal to
 // np.nanpercentile(values, percents). Throws ApiError if no value is non-NaN
 // or a percent is outside [0, 100].
-std::vector<double> percentiles(std::span<const double> values, std::span<const double> percents);
+std::vector<double> Percentiles(std::span<const double> values, std::span<const double> percents);
 
-// The median (50th percentile) of values, ignoring NaNs. Throws ApiError if no
+// The Median (50th percentile) of values, ignoring NaNs. Throws ApiError if no
 // value is non-NaN.
-double median(std::span<const double> values);
+double Median(std::span<const double> values);
 
 // Ranks 1..n of values, ties receiving the average of the ranks they span
 // (scipy.stats.rankdata(values, method="average")). Throws ApiError if a value
 // is NaN, because NaN has no rank.
-std::vector<double> average_ranks(std::span<const double> values);
+std::vector<double> AverageRanks(std::span<const double> values);
 
 // Spearman rank correlation of paired samples and its two-sided p-value.
 // Pairs where either value is NaN are dropped first; count is the number of
@@ -89,7 +89,7 @@ struct RankCorrelation {
 };
 
 // Throws ApiError if x and y differ in length.
-RankCorrelation spearman(std::span<const double> x, std::span<const double> y);
+RankCorrelation Spearman(std::span<const double> x, std::span<const double> y);
 
 // Empirical cumulative distribution function of a sample without its NaNs.
 // values holds the distinct sample values in increasing order and
@@ -106,7 +106,7 @@ struct EmpiricalCdf {
   double operator()(double x) const;
 };
 
-EmpiricalCdf empirical_cdf(std::span<const double> values);
+EmpiricalCdf MakeEmpiricalCdf(std::span<const double> values);
 
 // A histogram: edges has one more entry than counts; bin i holds the values v
 // with edges[i] <= v < edges[i + 1], except that the last bin also holds
@@ -126,11 +126,11 @@ struct Histogram {
 // and [0, 1] when there are no values), edge i being min + i * (max - min) /
 // bins and the last edge exactly max. Throws ApiError if bins is 0 or a
 // non-NaN value is infinite (an infinite range has no equal-width bins).
-Histogram histogram(std::span<const double> values, std::size_t bins);
+Histogram MakeHistogram(std::span<const double> values, std::size_t bins);
 
 // A histogram over caller-chosen edges, as numpy.histogram(values, bins=edges)
 // for the non-NaN values. Throws ApiError unless there are at least two edges,
 // all finite and strictly increasing.
-Histogram histogram(std::span<const double> values, std::span<const double> edges);
+Histogram MakeHistogram(std::span<const double> values, std::span<const double> edges);
 
 }  // namespace corridor::reports

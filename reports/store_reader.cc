@@ -442,10 +442,10 @@ Store ReadStoreUnguarded(const std::string& path, const ReadOptions& options) {
 
 }  // namespace
 
-Store read_store(const std::string& path, const ReadOptions& options) {
+Store ReadStore(const std::string& path, const ReadOptions& options) {
   // A damaged store must not crash the command through libhdf5: the same
   // read runs in a child process first (core/h5/h5.h).
-  const std::string reader = fmt::format("reports::read_store(trajectories={}, max={})",
+  const std::string reader = fmt::format("reports::ReadStore(trajectories={}, max={})",
                                          options.trajectories, options.max_trajectories);
   h5::ReadInChildFirst(path, reader, [&]() { (void)ReadStoreUnguarded(path, options); });
   return ReadStoreUnguarded(path, options);

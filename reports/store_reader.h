@@ -149,6 +149,6 @@ struct ReadOptions {
 };
 
 // Reads the store at path. Throws InputError as described at the top.
-Store read_store(const std::string& path, const ReadOptions& options = {});
+Store ReadStore(const std::string& path, const ReadOptions& options = {});
 
 }  // namespace corridor::reports

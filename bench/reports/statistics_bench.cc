@@ -23,7 +23,7 @@ std::vector<double> normal_sample(std::size_t n, double mean, std::uint32_t seed
 
 void BM_Summarize(benchmark::State& state) {
   const std::vector<double> x = normal_sample(static_cast<std::size_t>(state.range(0)), 0.0, 1);
-  for (auto _ : state) benchmark::DoNotOptimize(summarize(x));
+  for (auto _ : state) benchmark::DoNotOptimize(Summarize(x));
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_Summarize)->Arg(1000)->Arg(100000);
@@ -32,7 +32,7 @@ void BM_Spearman(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const std::vector<double> x = normal_sample(n, 0.0, 2);
   const std::vector<double> y = normal_sample(n, 0.0, 3);
-  for (auto _ : state) benchmark::DoNotOptimize(spearman(x, y));
+  for (auto _ : state) benchmark::DoNotOptimize(Spearman(x, y));
 }
 BENCHMARK(BM_Spearman)->Arg(10000);
 
@@ -40,7 +40,7 @@ void BM_MannWhitney(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const std::vector<double> b = normal_sample(n, 0.0, 4);
   const std::vector<double> c = normal_sample(n, 0.1, 5);
-  for (auto _ : state) benchmark::DoNotOptimize(mann_whitney_u(b, c));
+  for (auto _ : state) benchmark::DoNotOptimize(MannWhitneyU(b, c));
 }
 BENCHMARK(BM_MannWhitney)->Arg(10000);
 
@@ -51,25 +51,25 @@ void BM_KolmogorovSmirnov(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const std::vector<double> b = normal_sample(n, 0.0, 6);
   const std::vector<double> c = normal_sample(n, 0.1 * static_cast<double>(state.range(1)), 7);
-  for (auto _ : state) benchmark::DoNotOptimize(ks_two_sample(b, c));
-  state.counters["D"] = ks_two_sample(b, c).statistic;
+  for (auto _ : state) benchmark::DoNotOptimize(KsTwoSample(b, c));
+  state.counters["D"] = KsTwoSample(b, c).statistic;
 }
 BENCHMARK(BM_KolmogorovSmirnov)->Args({10000, 1})->Args({10000, 20})->Args({10001, 20});
 
 void BM_FisherExact(benchmark::State& state) {
   const auto n = static_cast<std::uint64_t>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(fisher_exact_test(n / 50, n, n / 40, n));
+  for (auto _ : state) benchmark::DoNotOptimize(FisherExactTest(n / 50, n, n / 40, n));
 }
 BENCHMARK(BM_FisherExact)->Arg(1000)->Arg(40000)->Arg(200000);
 
 void BM_ClopperPearson(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(clopper_pearson(9973, 10000, 0.95));
+  for (auto _ : state) benchmark::DoNotOptimize(ClopperPearson(9973, 10000, 0.95));
 }
 BENCHMARK(BM_ClopperPearson);
 
 void BM_DemonstrationTrials(benchmark::State& state) {
   const auto failures = static_cast<std::uint64_t>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(demonstration_trials(0.9973, 0.95, failures));
+  for (auto _ : state) benchmark::DoNotOptimize(DemonstrationTrials(0.9973, 0.95, failures));
 }
 BENCHMARK(BM_DemonstrationTrials)->Arg(0)->Arg(10);
 

@@ -31,8 +31,8 @@ TEST(CheckEmptyStore, EveryStatisticOverNoValuesFails) {
                                 "{metric: miss_distance_m, statistic: sum, at_most: 1000}",
                                 "{metric: status, statistic: count, at_most: 5}",
                                 "{metric: miss_distance_m, statistic: max, at_most: 1000}"}) {
-    const Criteria c = parse_criteria(std::string("criteria:\n  - ") + criterion + "\n", "g.yaml");
-    const std::vector<CriterionResult> r = evaluate_criteria(c, store);
+    const Criteria c = ParseCriteria(std::string("criteria:\n  - ") + criterion + "\n", "g.yaml");
+    const std::vector<CriterionResult> r = EvaluateCriteria(c, store);
     ASSERT_EQ(r.size(), 1u);
     EXPECT_FALSE(r[0].passed) << criterion << ": " << r[0].message;
     EXPECT_NE(r[0].message.find("no values"), std::string::npos) << r[0].message;
@@ -40,9 +40,9 @@ TEST(CheckEmptyStore, EveryStatisticOverNoValuesFails) {
 }
 
 TEST(CheckEmptyStore, AProbabilityOverNoTrialsIsAnError) {
-  const Criteria c = parse_criteria(
+  const Criteria c = ParseCriteria(
       "criteria:\n  - {constraint: heat_rate, probability_at_least: 0.9}\n", "g.yaml");
-  EXPECT_THROW(evaluate_criteria(c, EmptyStore()), InputError);
+  EXPECT_THROW(EvaluateCriteria(c, EmptyStore()), InputError);
 }
 
 }  // namespace

@@ -376,7 +376,7 @@ TEST_F(Sequential, ABrokenLimitStopsTheCampaignAfterAFewTrials) {
   const auto r = Run("broken", "broken.h5", 200);
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("gate decided: fails"), std::string::npos) << r.out;
-  const Store store = read_store(*dir_ / "broken.h5");
+  const Store store = ReadStore(*dir_ / "broken.h5");
   EXPECT_LT(store.trials(), 20u);
   EXPECT_EQ(store.complete, std::optional<bool>(false));
   if (!HaveH5py()) GTEST_SKIP() << "h5py is not installed: stop attributes not read";
@@ -391,14 +391,14 @@ TEST_F(Sequential, ACleanCampaignRunsUntilDemonstratedOrTheBudgetEnds) {
   const auto short_run = Run("clean", "clean-10.h5", 10);
   ASSERT_EQ(short_run.exit_code, 0) << short_run.out;
   EXPECT_NE(short_run.out.find("not decided"), std::string::npos) << short_run.out;
-  const Store small = read_store(*dir_ / "clean-10.h5");
+  const Store small = ReadStore(*dir_ / "clean-10.h5");
   EXPECT_EQ(small.trials(), 10u);
   EXPECT_EQ(small.complete, std::optional<bool>(true));
   const auto long_run = Run("clean", "clean-80.h5", 80);
   ASSERT_EQ(long_run.exit_code, 0) << long_run.out;
   EXPECT_NE(long_run.out.find("gate decided: holds after 28 trials"), std::string::npos)
       << long_run.out;
-  const Store stopped = read_store(*dir_ / "clean-80.h5");
+  const Store stopped = ReadStore(*dir_ / "clean-80.h5");
   EXPECT_GE(stopped.trials(), 28u);
   EXPECT_LT(stopped.trials(), 80u);
   if (!HaveH5py()) GTEST_SKIP() << "h5py is not installed: stop attributes not read";
@@ -448,8 +448,8 @@ TEST_F(Sequential, AResumeReplaysTheStoredTrialsIntoTheRule) {
   // when it came (their number depends on timing); without the replay the
   // resumed store would hold 28 more (the test fails so when the replay is
   // skipped: measured 80 against 52).
-  const double resumed_trials = static_cast<double>(read_store(*dir_ / "resumed95.h5").trials());
-  const double fresh_trials = static_cast<double>(read_store(*dir_ / "fresh95.h5").trials());
+  const double resumed_trials = static_cast<double>(ReadStore(*dir_ / "resumed95.h5").trials());
+  const double fresh_trials = static_cast<double>(ReadStore(*dir_ / "fresh95.h5").trials());
   EXPECT_NEAR(resumed_trials, fresh_trials, 5.0);
 }
 
@@ -507,7 +507,7 @@ TEST_F(Sequential, SaltelliCampaignStoresItsDesignAndReportsSobolIndices) {
   const auto run = RunCommand(Corridor("run " + Quote(*dir_ / "saltelli.yaml") + " --out " +
                                        Quote(*dir_ / "saltelli.h5") + " --threads 1 --quiet"));
   ASSERT_EQ(run.exit_code, 0) << run.out;
-  const Store store = read_store(*dir_ / "saltelli.h5");
+  const Store store = ReadStore(*dir_ / "saltelli.h5");
   ASSERT_EQ(store.trials(), 30u);
   EXPECT_EQ(store.trials_planned, 30);
   EXPECT_EQ(store.sampling_design, "saltelli");

@@ -32,8 +32,8 @@ class CompareFixture : public ::testing::Test {
     candidate.trials = "fixture_candidate.csv";
     candidate.trajectories = false;
     WriteFixtureStore(*dir_ / "cand.h5", candidate);
-    base_ = new Store(read_store(*dir_ / "base.h5"));
-    cand_ = new Store(read_store(*dir_ / "cand.h5"));
+    base_ = new Store(ReadStore(*dir_ / "base.h5"));
+    cand_ = new Store(ReadStore(*dir_ / "cand.h5"));
     ref_ = new ReferenceData("report_expected.csv");
   }
   static void TearDownTestSuite() {
@@ -96,20 +96,20 @@ Store* CompareFixture::cand_ = nullptr;
 ReferenceData* CompareFixture::ref_ = nullptr;
 
 TEST_F(CompareFixture, LowerMarginsAreASignificantRegression) {
-  const Comparison c = compare_stores(*base_, *cand_);
+  const Comparison c = CompareStores(*base_, *cand_);
   ExpectMatches(c, "compare_regressed");
   EXPECT_GT(c.regressions, 0u);
-  const nlohmann::json j = comparison_json(c);
+  const nlohmann::json j = ComparisonJson(c);
   EXPECT_TRUE(j["regressed"].get<bool>());
   EXPECT_TRUE(j["rates"]["violation_heat_rate"]["regression"].get<bool>());
   EXPECT_TRUE(j["metrics"]["margin_heat_rate"]["regression"].get<bool>());
   EXPECT_EQ(j["metrics"]["margin_heat_rate"]["direction"], "higher-is-better");
   EXPECT_FALSE(j["metrics"]["margin_normal_load"]["regression"].get<bool>());
-  EXPECT_NE(comparison_text(c).find("REGRESSION"), std::string::npos);
+  EXPECT_NE(ComparisonText(c).find("REGRESSION"), std::string::npos);
 }
 
 TEST_F(CompareFixture, HigherMarginsAreAnImprovementNotARegression) {
-  const Comparison c = compare_stores(*cand_, *base_);
+  const Comparison c = CompareStores(*cand_, *base_);
   ExpectMatches(c, "compare_improved");
   EXPECT_EQ(c.regressions, 0u);
   bool improved = false;
@@ -120,38 +120,38 @@ TEST_F(CompareFixture, HigherMarginsAreAnImprovementNotARegression) {
 }
 
 TEST_F(CompareFixture, ACampaignEqualsItself) {
-  const Comparison c = compare_stores(*base_, *base_);
+  const Comparison c = CompareStores(*base_, *base_);
   ExpectMatches(c, "compare_same");
   EXPECT_EQ(c.regressions, 0u);
   for (const DistributionComparison& d : c.distributions) EXPECT_EQ(d.ks.statistic, 0.0);
 }
 
 TEST_F(CompareFixture, RejectsBadAlpha) {
-  EXPECT_THROW(compare_stores(*base_, *cand_, {.alpha = 0.0}), InputError);
-  EXPECT_THROW(compare_stores(*base_, *cand_, {.alpha = 1.0}), InputError);
+  EXPECT_THROW(CompareStores(*base_, *cand_, {.alpha = 0.0}), InputError);
+  EXPECT_THROW(CompareStores(*base_, *cand_, {.alpha = 1.0}), InputError);
 }
 
 TEST(Compare, Directions) {
-  EXPECT_EQ(regression_direction("margin_heat_rate"), Direction::kHigherIsBetter);
-  EXPECT_EQ(regression_direction("miss_distance_m"), Direction::kHigherIsWorse);
-  EXPECT_EQ(regression_direction("solver_time_max_s"), Direction::kHigherIsWorse);
-  EXPECT_EQ(regression_direction("cycles/tracking_solve_s"), Direction::kHigherIsWorse);
-  EXPECT_EQ(regression_direction("peak_heat_rate_W_m2"), Direction::kHigherIsWorse);
-  EXPECT_EQ(regression_direction("final_speed_m_s"), Direction::kNone);
-  EXPECT_EQ(regression_direction("wall_time_s"), Direction::kNone);
+  EXPECT_EQ(RegressionDirection("margin_heat_rate"), Direction::kHigherIsBetter);
+  EXPECT_EQ(RegressionDirection("miss_distance_m"), Direction::kHigherIsWorse);
+  EXPECT_EQ(RegressionDirection("solver_time_max_s"), Direction::kHigherIsWorse);
+  EXPECT_EQ(RegressionDirection("cycles/tracking_solve_s"), Direction::kHigherIsWorse);
+  EXPECT_EQ(RegressionDirection("peak_heat_rate_W_m2"), Direction::kHigherIsWorse);
+  EXPECT_EQ(RegressionDirection("final_speed_m_s"), Direction::kNone);
+  EXPECT_EQ(RegressionDirection("wall_time_s"), Direction::kNone);
 }
 
 TEST(Compare, HolmAdjustment) {
   // Worked by hand: sorted 0.01, 0.02, 0.03, 0.5 with m = 4 give 0.04, 0.06,
   // max(0.06, 0.06) = 0.06, max(0.06, 0.5) = 0.5.
-  const std::vector<double> adjusted = holm_adjust({0.03, 0.5, 0.01, 0.02});
+  const std::vector<double> adjusted = HolmAdjust({0.03, 0.5, 0.01, 0.02});
   ASSERT_EQ(adjusted.size(), 4u);
   EXPECT_NEAR(adjusted[0], 0.06, 1e-15);
   EXPECT_NEAR(adjusted[1], 0.5, 1e-15);
   EXPECT_NEAR(adjusted[2], 0.04, 1e-15);
   EXPECT_NEAR(adjusted[3], 0.06, 1e-15);
-  EXPECT_EQ(holm_adjust({0.9, 0.8}), (std::vector<double>{1.0, 1.0}));
-  EXPECT_TRUE(holm_adjust({}).empty());
+  EXPECT_EQ(HolmAdjust({0.9, 0.8}), (std::vector<double>{1.0, 1.0}));
+  EXPECT_TRUE(HolmAdjust({}).empty());
 }
 
 TEST(Compare, CampaignDifferencesNameGuidanceMissionAndDispersions) {
@@ -164,14 +164,14 @@ TEST(Compare, CampaignDifferencesNameGuidanceMissionAndDispersions) {
   Store b = a;
   b.mission_yaml = "name: m\nlimits:\n  heat_rate_W_m2: 1.52e6\n";  // same YAML, other layout
   b.config_yaml = a.config_yaml + "trials: 10\n";                   // seed/trials do not count
-  EXPECT_TRUE(campaign_differences(a, b).empty());
+  EXPECT_TRUE(CampaignDifferences(a, b).empty());
   Store c = a;
   c.guidance = "online";
   c.mission_yaml = "name: m\nlimits: {heat_rate_W_m2: 1.4e6}\n";
   c.config_yaml =
       "guidance:\n  mode: online\ndispersions:\n  density: {distribution: uniform, min: -10, "
       "max: 10, unit: percent}\n";
-  const std::vector<std::string> d = campaign_differences(a, c);
+  const std::vector<std::string> d = CampaignDifferences(a, c);
   ASSERT_EQ(d.size(), 3u);
   EXPECT_NE(d[0].find("guidance differs: baseline offline, candidate online"), std::string::npos);
   EXPECT_NE(d[1].find("mission differs"), std::string::npos);

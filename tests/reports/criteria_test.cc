@@ -19,7 +19,7 @@ using testing::WriteFixtureStore;
 
 InputError ParseError(const std::string& text) {
   try {
-    parse_criteria(text, "crit.yaml");
+    ParseCriteria(text, "crit.yaml");
   } catch (const InputError& e) {
     return e;
   }
@@ -28,7 +28,7 @@ InputError ParseError(const std::string& text) {
 }
 
 TEST(Criteria, ParsesBothKindsWithDefaults) {
-  const Criteria c = parse_criteria(R"(confidence: 0.9
+  const Criteria c = ParseCriteria(R"(confidence: 0.9
 criteria:
   - constraint: heat_rate
     probability_at_least: 0.9973
@@ -41,7 +41,7 @@ criteria:
     at_least: 0
     at_most: 0
 )",
-                                    "crit.yaml");
+                                   "crit.yaml");
   ASSERT_EQ(c.items.size(), 3u);
   EXPECT_EQ(c.items[0].kind, Criterion::Kind::kProbability);
   EXPECT_EQ(c.items[0].confidence, 0.9);
@@ -96,7 +96,7 @@ class CriteriaOnFixture : public ::testing::Test {
  protected:
   void SetUp() override {
     WriteFixtureStore(dir_ / "c.h5");
-    store_ = read_store(dir_ / "c.h5");
+    store_ = ReadStore(dir_ / "c.h5");
   }
   ScratchDir dir_;
   Store store_;
@@ -104,7 +104,7 @@ class CriteriaOnFixture : public ::testing::Test {
 };
 
 TEST_F(CriteriaOnFixture, MeasuredValuesMatchTheIndependentComputation) {
-  const Criteria c = parse_criteria(R"(criteria:
+  const Criteria c = ParseCriteria(R"(criteria:
   - constraint: heat_rate
     probability_at_least: 0.8
   - constraint: all
@@ -135,8 +135,8 @@ TEST_F(CriteriaOnFixture, MeasuredValuesMatchTheIndependentComputation) {
     statistic: count
     at_least: 400
 )",
-                                    "crit.yaml");
-  const std::vector<CriterionResult> r = evaluate_criteria(c, store_);
+                                   "crit.yaml");
+  const std::vector<CriterionResult> r = EvaluateCriteria(c, store_);
   ASSERT_EQ(r.size(), 10u);
   EXPECT_NEAR(r[0].measured, ref_.scalar("constraint:heat_rate", "lower_one_sided"), 1e-10);
   EXPECT_TRUE(r[0].passed);
@@ -161,12 +161,12 @@ TEST_F(CriteriaOnFixture, MeasuredValuesMatchTheIndependentComputation) {
 }
 
 TEST_F(CriteriaOnFixture, UnknownMetricIsAnInputErrorAtItsLine) {
-  const Criteria c = parse_criteria(
+  const Criteria c = ParseCriteria(
       "criteria:\n  - metric: margin_heat_rate\n    statistic: min\n    at_least: -1\n"
       "  - metric: cycles/nope\n    statistic: max\n    at_most: 1\n",
       "crit.yaml");
   try {
-    evaluate_criteria(c, store_);
+    EvaluateCriteria(c, store_);
     FAIL() << "no InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.source(), "crit.yaml");
@@ -176,14 +176,14 @@ TEST_F(CriteriaOnFixture, UnknownMetricIsAnInputErrorAtItsLine) {
 }
 
 TEST_F(CriteriaOnFixture, JunitHasOneTestcasePerCriterionWithMeasuredAndBound) {
-  const Criteria c = parse_criteria(
+  const Criteria c = ParseCriteria(
       "criteria:\n  - name: ok <one>\n    metric: trial_index\n    statistic: count\n    "
       "at_least: 1\n  - name: bad & failing\n    metric: status\n    statistic: nonzero\n"
       "    at_most: 0\n",
       "configs/criteria/smoke.yaml");
-  const std::vector<CriterionResult> r = evaluate_criteria(c, store_);
+  const std::vector<CriterionResult> r = EvaluateCriteria(c, store_);
   std::ostringstream out;
-  write_junit(out, c, store_, r, 0.25);
+  WriteJunit(out, c, store_, r, 0.25);
   const std::string xml = out.str();
   EXPECT_EQ(xml.rfind("<?xml", 0), 0u);
   EXPECT_NE(xml.find("<testsuite name=\"smoke\" tests=\"2\" failures=\"1\""), std::string::npos)
@@ -207,7 +207,7 @@ TEST_F(CriteriaOnFixture, JunitHasOneTestcasePerCriterionWithMeasuredAndBound) {
 TEST(Criteria, ShippedExamplesParse) {
   for (const char* name : {"nightly.yaml", "release.yaml", "smoke.yaml"}) {
     const std::string path = std::string(CORRIDOR_SOURCE_DIR) + "/configs/criteria/" + name;
-    EXPECT_NO_THROW(load_criteria(path)) << path;
+    EXPECT_NO_THROW(LoadCriteria(path)) << path;
   }
 }
 

@@ -34,11 +34,11 @@ TEST(RateTests, MatchScipy) {
     const auto bn = static_cast<std::uint64_t>(row[1]);
     const auto ce = static_cast<std::uint64_t>(row[2]);
     const auto cn = static_cast<std::uint64_t>(row[3]);
-    const TestResult z = two_proportion_z_test(be, bn, ce, cn);
+    const TestResult z = TwoProportionZTest(be, bn, ce, cn);
     EXPECT_NEAR(z.shift, row[4], 1e-15);
     EXPECT_NEAR(z.statistic, row[5], 1e-12 * std::abs(row[5]) + 1e-15);
     expect_p(z.p_value, row[6], 1e-10, "z-test p");
-    const TestResult f = fisher_exact_test(be, bn, ce, cn);
+    const TestResult f = FisherExactTest(be, bn, ce, cn);
     EXPECT_NEAR(f.shift, row[4], 1e-15);
     if (std::isnan(row[7])) {
       EXPECT_TRUE(std::isnan(f.statistic));
@@ -53,28 +53,28 @@ TEST(RateTests, MatchScipy) {
 
 TEST(RateTests, KnownFisherValue) {
   // Fisher's tea-tasting table [[3, 1], [1, 3]]: two-sided p = 34/70.
-  const TestResult f = fisher_exact_test(1, 4, 3, 4);
+  const TestResult f = FisherExactTest(1, 4, 3, 4);
   EXPECT_NEAR(f.p_value, 34.0 / 70.0, 1e-14);
   EXPECT_DOUBLE_EQ(f.statistic, 9.0);
   EXPECT_DOUBLE_EQ(f.shift, 0.5);
 }
 
 TEST(RateTests, NoEventsAnywhereMeansNoDifference) {
-  const TestResult z = two_proportion_z_test(0, 500, 0, 700);
+  const TestResult z = TwoProportionZTest(0, 500, 0, 700);
   EXPECT_EQ(z.statistic, 0.0);
   EXPECT_EQ(z.p_value, 1.0);
   EXPECT_EQ(z.shift, 0.0);
-  const TestResult f = fisher_exact_test(0, 500, 0, 700);
+  const TestResult f = FisherExactTest(0, 500, 0, 700);
   EXPECT_TRUE(std::isnan(f.statistic));
   EXPECT_EQ(f.p_value, 1.0);
 }
 
 TEST(RateTests, RejectMisuse) {
-  EXPECT_THROW(two_proportion_z_test(0, 0, 1, 10), ApiError);
-  EXPECT_THROW(two_proportion_z_test(1, 10, 11, 10), ApiError);
-  EXPECT_THROW(fisher_exact_test(1, 10, 1, 0), ApiError);
-  EXPECT_THROW(fisher_exact_test(5, 4, 1, 10), ApiError);
-  EXPECT_THROW(fisher_exact_test(1, 2000000000, 1, 2000000000), ApiError);
+  EXPECT_THROW(TwoProportionZTest(0, 0, 1, 10), ApiError);
+  EXPECT_THROW(TwoProportionZTest(1, 10, 11, 10), ApiError);
+  EXPECT_THROW(FisherExactTest(1, 10, 1, 0), ApiError);
+  EXPECT_THROW(FisherExactTest(5, 4, 1, 10), ApiError);
+  EXPECT_THROW(FisherExactTest(1, 2000000000, 1, 2000000000), ApiError);
 }
 
 TEST(SampleTests, MatchScipy) {
@@ -89,18 +89,18 @@ TEST(SampleTests, MatchScipy) {
     const double shift = ref.scalar(name, "median_shift");
 
     ASSERT_EQ(ks_ref.size(), 4u);
-    const TestResult ks = ks_two_sample(b, c);
+    const TestResult ks = KsTwoSample(b, c);
     EXPECT_NEAR(ks.statistic, ks_ref[0], 1e-14);
     expect_p(ks.p_value, ks_ref[3], 1e-10, "KS p (automatic = exact here)");
     EXPECT_NEAR(ks.shift, shift, 1e-14);
-    const TestResult exact = ks_two_sample(b, c, KsMethod::exact);
+    const TestResult exact = KsTwoSample(b, c, KsMethod::exact);
     EXPECT_EQ(exact.p_value, ks.p_value);
     EXPECT_EQ(exact.statistic, ks.statistic);
-    const TestResult limit = ks_two_sample(b, c, KsMethod::asymptotic);
+    const TestResult limit = KsTwoSample(b, c, KsMethod::asymptotic);
     EXPECT_EQ(limit.statistic, ks.statistic);
     expect_p(limit.p_value, ks_ref[1], 1e-10, "KS p (kstwobign)");
 
-    const TestResult mw = mann_whitney_u(b, c);
+    const TestResult mw = MannWhitneyU(b, c);
     EXPECT_EQ(mw.statistic, mw_ref[0]);
     expect_p(mw.p_value, mw_ref[1], 1e-10, "Mann-Whitney p");
     EXPECT_NEAR(mw.shift, shift, 1e-14);
@@ -112,18 +112,18 @@ TEST(SampleTests, MatchScipy) {
 TEST(SampleTests, StatisticsAreSymmetricAndUComplements) {
   const std::vector<double> b{1.0, 2.0, 2.0, 5.0, 7.0};
   const std::vector<double> c{2.0, 3.0, 8.0, 9.0};
-  const TestResult forward = mann_whitney_u(b, c);
-  const TestResult backward = mann_whitney_u(c, b);
+  const TestResult forward = MannWhitneyU(b, c);
+  const TestResult backward = MannWhitneyU(c, b);
   EXPECT_DOUBLE_EQ(forward.statistic + backward.statistic, 20.0);
   EXPECT_DOUBLE_EQ(forward.p_value, backward.p_value);
   EXPECT_DOUBLE_EQ(forward.shift, -backward.shift);
-  EXPECT_DOUBLE_EQ(ks_two_sample(b, c).statistic, ks_two_sample(c, b).statistic);
+  EXPECT_DOUBLE_EQ(KsTwoSample(b, c).statistic, KsTwoSample(c, b).statistic);
   // Identical samples: no evidence of a difference at all.
-  EXPECT_EQ(ks_two_sample(b, b).statistic, 0.0);
-  EXPECT_EQ(ks_two_sample(b, b).p_value, 1.0);
-  EXPECT_EQ(mann_whitney_u(b, b).p_value, 1.0);
+  EXPECT_EQ(KsTwoSample(b, b).statistic, 0.0);
+  EXPECT_EQ(KsTwoSample(b, b).p_value, 1.0);
+  EXPECT_EQ(MannWhitneyU(b, b).p_value, 1.0);
   const std::vector<double> same{4.0, 4.0, 4.0};
-  EXPECT_EQ(mann_whitney_u(same, same).p_value, 1.0);
+  EXPECT_EQ(MannWhitneyU(same, same).p_value, 1.0);
 }
 
 TEST(SampleTests, KsExactCountsLatticePaths) {
@@ -131,10 +131,9 @@ TEST(SampleTests, KsExactCountsLatticePaths) {
   // C(m + n, m) equally likely orderings.
   const std::vector<double> low{0.0, 1.0, 2.0, 3.0};
   const std::vector<double> high{10.0, 11.0, 12.0, 13.0, 14.0, 15.0};
-  EXPECT_NEAR(ks_two_sample(low, high, KsMethod::exact).p_value, 2.0 / 210.0, 1e-15);
+  EXPECT_NEAR(KsTwoSample(low, high, KsMethod::exact).p_value, 2.0 / 210.0, 1e-15);
   // One value each: D = 1 always.
-  EXPECT_NEAR(ks_two_sample(std::vector<double>{0.0}, std::vector<double>{1.0}).p_value, 1.0,
-              1e-15);
+  EXPECT_NEAR(KsTwoSample(std::vector<double>{0.0}, std::vector<double>{1.0}).p_value, 1.0, 1e-15);
 }
 
 TEST(SampleTests, KsAutomaticSwitchesToTheLimitAboveTenThousand) {
@@ -146,9 +145,9 @@ TEST(SampleTests, KsAutomaticSwitchesToTheLimitAboveTenThousand) {
       b[i] = static_cast<double>(i);
       c[i] = static_cast<double>(i) * 1.02 + 0.5;
     }
-    const TestResult automatic = ks_two_sample(b, c);
-    const TestResult exact = ks_two_sample(b, c, KsMethod::exact);
-    const TestResult limit = ks_two_sample(b, c, KsMethod::asymptotic);
+    const TestResult automatic = KsTwoSample(b, c);
+    const TestResult exact = KsTwoSample(b, c, KsMethod::exact);
+    const TestResult limit = KsTwoSample(b, c, KsMethod::asymptotic);
     EXPECT_NE(exact.p_value, limit.p_value);
     EXPECT_NEAR(exact.p_value, limit.p_value, 0.05 * limit.p_value);
     EXPECT_EQ(automatic.p_value, n <= kKsExactMaxSize ? exact.p_value : limit.p_value) << n;
@@ -160,15 +159,15 @@ TEST(SampleTests, DropNansAndRejectEmptySamples) {
   const std::vector<double> b_clean{1.0, 3.0, 2.0};
   const std::vector<double> c{2.5, 4.0, kNaN, 5.0};
   const std::vector<double> c_clean{2.5, 4.0, 5.0};
-  EXPECT_EQ(mann_whitney_u(b, c).statistic, mann_whitney_u(b_clean, c_clean).statistic);
-  EXPECT_EQ(ks_two_sample(b, c).p_value, ks_two_sample(b_clean, c_clean).p_value);
+  EXPECT_EQ(MannWhitneyU(b, c).statistic, MannWhitneyU(b_clean, c_clean).statistic);
+  EXPECT_EQ(KsTwoSample(b, c).p_value, KsTwoSample(b_clean, c_clean).p_value);
   const std::vector<double> none{kNaN};
-  EXPECT_THROW(ks_two_sample(none, c), ApiError);
-  EXPECT_THROW(ks_two_sample(b, std::vector<double>{}), ApiError);
-  EXPECT_THROW(mann_whitney_u(none, c), ApiError);
+  EXPECT_THROW(KsTwoSample(none, c), ApiError);
+  EXPECT_THROW(KsTwoSample(b, std::vector<double>{}), ApiError);
+  EXPECT_THROW(MannWhitneyU(none, c), ApiError);
   const std::vector<double> big(100001, 1.0);
-  EXPECT_THROW(ks_two_sample(big, big, KsMethod::exact), ApiError);
-  EXPECT_EQ(ks_two_sample(big, big).p_value, 1.0);
+  EXPECT_THROW(KsTwoSample(big, big, KsMethod::exact), ApiError);
+  EXPECT_EQ(KsTwoSample(big, big).p_value, 1.0);
 }
 
 }  // namespace

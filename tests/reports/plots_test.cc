@@ -18,7 +18,7 @@ TEST(PercentileBands, InterpolatesTrajectoriesStillFlying) {
   const std::vector<double> a{0.0, 2.0};
   const std::vector<double> b{0.0, 6.0};
   const std::vector<double> c{0.0, 2.0};
-  const Bands bands = percentile_bands({&t2, &t2, &t1}, {&a, &b, &c}, 5);
+  const Bands bands = PercentileBands({&t2, &t2, &t1}, {&a, &b, &c}, 5);
   ASSERT_EQ(bands.grid.size(), 5u);
   EXPECT_DOUBLE_EQ(bands.grid[1], 0.5);
   EXPECT_EQ(bands.count[1], 3u);
@@ -37,7 +37,7 @@ TEST(PercentileBands, KeepsTheFirstPassageOfNonMonotonicX) {
   // x goes 0, 2, 1, 3: the sample at x = 1 (after x = 2) is dropped.
   const std::vector<double> x{0.0, 2.0, 1.0, 3.0};
   const std::vector<double> y{0.0, 2.0, 100.0, 3.0};
-  const Bands bands = percentile_bands({&x}, {&y}, 4);
+  const Bands bands = PercentileBands({&x}, {&y}, 4);
   ASSERT_EQ(bands.grid.size(), 4u);
   EXPECT_DOUBLE_EQ(bands.p50[1], 1.0);
   EXPECT_DOUBLE_EQ(bands.p50[2], 2.0);
@@ -46,14 +46,14 @@ TEST(PercentileBands, KeepsTheFirstPassageOfNonMonotonicX) {
 TEST(PercentileBands, NoUsableTrajectoryGivesNoBands) {
   const std::vector<double> x{1.0};
   const std::vector<double> y{1.0};
-  EXPECT_TRUE(percentile_bands({&x}, {&y}, 10).grid.empty());
-  EXPECT_TRUE(percentile_bands({}, {}, 10).grid.empty());
+  EXPECT_TRUE(PercentileBands({&x}, {&y}, 10).grid.empty());
+  EXPECT_TRUE(PercentileBands({}, {}, 10).grid.empty());
 }
 
 TEST(Gnuplot, MissingProgramIsReportedNotThrown) {
   ::setenv("CORRIDOR_GNUPLOT", "/nonexistent/gnuplot", 1);
   std::string error;
-  EXPECT_FALSE(run_gnuplot("/tmp", "/dev/null", error));
+  EXPECT_FALSE(RunGnuplot("/tmp", "/dev/null", error));
   EXPECT_NE(error.find("gnuplot"), std::string::npos) << error;
   ::unsetenv("CORRIDOR_GNUPLOT");
 }

@@ -39,8 +39,8 @@ class ReportFixture : public ::testing::Test {
     WriteFixtureStore(*path_);
     ReadOptions read;
     read.trajectories = true;
-    store_ = new Store(read_store(*path_, read));
-    report_ = new Report(build_report(*store_));
+    store_ = new Store(ReadStore(*path_, read));
+    report_ = new Report(BuildReport(*store_));
     ref_ = new ReferenceData("report_expected.csv");
   }
   static void TearDownTestSuite() {
@@ -129,8 +129,8 @@ TEST_F(ReportFixture, FailedTrialsCountAsNotHeldEvenWithPositiveMargins) {
   ASSERT_EQ(store_->trial_index[row], 205);
   ASSERT_EQ(store_->status[row], 2);
   ASSERT_GE(store_->find("margin_normal_load")->values[row], 0.0);
-  EXPECT_FALSE(constraint_held(*store_, "normal_load", row));
-  EXPECT_FALSE(constraint_held(*store_, "all", row));
+  EXPECT_FALSE(ConstraintHeld(*store_, "normal_load", row));
+  EXPECT_FALSE(ConstraintHeld(*store_, "all", row));
 }
 
 TEST_F(ReportFixture, FailuresAreGroupedByReason) {
@@ -279,12 +279,12 @@ TEST_F(ReportFixture, WorstTrialsByMissAreTheLargestMisses) {
 
 TEST(Report, PercentileSupportNeedsAnOrderStatisticOnEachSide) {
   // n (1 - p) >= 1: 741 values support the 99.865th percentile, 740 do not.
-  EXPECT_TRUE(percentile_supported(99.865, 741));
-  EXPECT_FALSE(percentile_supported(99.865, 740));
-  EXPECT_FALSE(percentile_supported(99.865, 24));
-  EXPECT_TRUE(percentile_supported(50.0, 2));
-  EXPECT_FALSE(percentile_supported(1.0, 99));
-  EXPECT_TRUE(percentile_supported(1.0, 100));
+  EXPECT_TRUE(PercentileSupported(99.865, 741));
+  EXPECT_FALSE(PercentileSupported(99.865, 740));
+  EXPECT_FALSE(PercentileSupported(99.865, 24));
+  EXPECT_TRUE(PercentileSupported(50.0, 2));
+  EXPECT_FALSE(PercentileSupported(1.0, 99));
+  EXPECT_TRUE(PercentileSupported(1.0, 100));
 }
 
 TEST(Report, DispersionsAreListedAsConfigured) {
@@ -297,7 +297,7 @@ TEST(Report, DispersionsAreListedAsConfigured) {
       "  initial_altitude_m: {distribution: uniform, min: -200, max: 200}\n"
       "  cl: {distribution: normal, mean: 0, sd: 1.67, unit: percent}\n"
       "  initial_speed_m_s: {distribution: truncated_normal, sd: 5, min: -10, max: 10}\n";
-  const Report r = build_report(store);
+  const Report r = BuildReport(store);
   ASSERT_EQ(r.dispersions.size(), 4u);
   EXPECT_EQ(r.dispersions[0].parameter, "sampling");
   EXPECT_EQ(r.dispersions[0].distribution, "latin_hypercube");
@@ -307,11 +307,11 @@ TEST(Report, DispersionsAreListedAsConfigured) {
   EXPECT_EQ(r.dispersions[2].parameters, "mean = 0; sd = 1.67");
   EXPECT_EQ(r.dispersions[2].unit, "percent");
   EXPECT_EQ(r.dispersions[3].unit, "m/s");
-  EXPECT_EQ(report_json(r)["dispersions"].size(), 4u);
+  EXPECT_EQ(ReportJson(r)["dispersions"].size(), 4u);
 }
 
 TEST_F(ReportFixture, JsonHasTheContractShape) {
-  const nlohmann::json j = report_json(*report_);
+  const nlohmann::json j = ReportJson(*report_);
   EXPECT_EQ(j["trials"], 400);
   EXPECT_EQ(j["failed"], 7);
   EXPECT_EQ(j["confidence"], 0.95);
@@ -342,7 +342,7 @@ TEST_F(ReportFixture, JsonHasTheContractShape) {
 
 TEST_F(ReportFixture, CsvRoundTripsEveryValue) {
   std::ostringstream out;
-  write_trials_csv(*store_, out);
+  WriteTrialsCsv(*store_, out);
   std::istringstream in(out.str());
   std::string header;
   std::getline(in, header);
@@ -372,9 +372,8 @@ TEST_F(ReportFixture, CsvRoundTripsEveryValue) {
 }
 
 TEST(Report, RerunCommandQuotesPathsForTheShell) {
-  EXPECT_EQ(rerun_command("runs/a.h5", 3), "corridor rerun runs/a.h5 --trial 3");
-  EXPECT_EQ(rerun_command("my runs/it's.h5", 42),
-            "corridor rerun 'my runs/it'\\''s.h5' --trial 42");
+  EXPECT_EQ(RerunCommand("runs/a.h5", 3), "corridor rerun runs/a.h5 --trial 3");
+  EXPECT_EQ(RerunCommand("my runs/it's.h5", 42), "corridor rerun 'my runs/it'\\''s.h5' --trial 42");
 }
 
 TEST(Report, RejectsBadConfidence) {
@@ -383,13 +382,13 @@ TEST(Report, RejectsBadConfidence) {
   tables_only.cycles = false;
   tables_only.trajectories = false;
   WriteFixtureStore(dir / "c.h5", tables_only);
-  const Store store = read_store(dir / "c.h5");
+  const Store store = ReadStore(dir / "c.h5");
   ReportOptions options;
   options.confidence = 1.0;
-  EXPECT_THROW(build_report(store, options), InputError);
+  EXPECT_THROW(BuildReport(store, options), InputError);
   options.confidence = 0.9;
   options.target_probability = 0.0;
-  EXPECT_THROW(build_report(store, options), InputError);
+  EXPECT_THROW(BuildReport(store, options), InputError);
 }
 
 }  // namespace
@@ -413,15 +412,15 @@ TEST(Report, EmptyStoreGivesAReportWithoutNumbers) {
     }
     f.Close();
   }
-  const Store store = read_store(dir / "empty.h5");
-  const Report r = build_report(store);
+  const Store store = ReadStore(dir / "empty.h5");
+  const Report r = BuildReport(store);
   EXPECT_EQ(r.trials, 0u);
   EXPECT_EQ(r.constraint("all")->held, 0u);
   EXPECT_TRUE(std::isnan(r.constraint("all")->probability));
   EXPECT_FALSE(r.constraint("all")->demonstrated);
   EXPECT_EQ(r.constraint("all")->additional_trials, r.constraint("all")->trials_needed);
   EXPECT_FALSE(r.footprint.has_value());
-  const nlohmann::json j = report_json(r);
+  const nlohmann::json j = ReportJson(r);
   EXPECT_TRUE(j["constraints"]["all"]["probability"].is_null());
   EXPECT_EQ(j["metrics"]["margin_heat_rate"]["count"], 0);
 }
@@ -458,7 +457,7 @@ TEST(Report, AttainabilityCountsTrialsOutOfReach) {
                            std::vector<double>{300e3, 250e3, -200e3, 50e3, std::nan(""), -1e3});
     f.Close();
   }
-  const Report r = build_report(read_store(dir / "reach.h5"));
+  const Report r = BuildReport(ReadStore(dir / "reach.h5"));
   ASSERT_TRUE(r.attainability.has_value());
   const Attainability& a = *r.attainability;
   EXPECT_EQ(a.trials, 4u);  // trial 4 has no range value, trial 5 failed
@@ -468,7 +467,7 @@ TEST(Report, AttainabilityCountsTrialsOutOfReach) {
   EXPECT_EQ(a.heat_rate_not_held_out_of_reach, 1u);
   EXPECT_EQ(a.missed, 2u);  // trials 2 and 3
   EXPECT_EQ(a.missed_out_of_reach, 1u);
-  const nlohmann::json j = report_json(r);
+  const nlohmann::json j = ReportJson(r);
   EXPECT_EQ(j["attainability"]["missed_out_of_reach"], 1);
 
   ScratchDir old;
@@ -476,9 +475,9 @@ TEST(Report, AttainabilityCountsTrialsOutOfReach) {
   tables_only.cycles = false;
   tables_only.trajectories = false;
   WriteFixtureStore(old / "c.h5", tables_only);
-  const Report without = build_report(read_store(old / "c.h5"));
+  const Report without = BuildReport(ReadStore(old / "c.h5"));
   EXPECT_FALSE(without.attainability.has_value());
-  EXPECT_TRUE(report_json(without)["attainability"].is_null());
+  EXPECT_TRUE(ReportJson(without)["attainability"].is_null());
 }
 
 }  // namespace
@@ -539,10 +538,10 @@ TEST(Report, SobolIndicesOfASaltelliStore) {
     f.WriteDataset<std::int64_t>("/trials/design/row", row);
     f.Close();
   }
-  const Store store = read_store(dir / "saltelli.h5");
+  const Store store = ReadStore(dir / "saltelli.h5");
   ASSERT_EQ(store.sampling_design, "saltelli");
   ASSERT_EQ(store.design_inputs, (std::vector<std::string>{"x1", "x2"}));
-  const Report r = build_report(store);
+  const Report r = BuildReport(store);
   ASSERT_TRUE(r.sobol.has_value()) << r.sobol_note;
   const SobolAnalysis& a = *r.sobol;
   EXPECT_EQ(a.groups, kRows);
@@ -566,7 +565,7 @@ TEST(Report, SobolIndicesOfASaltelliStore) {
                       : direct.ab[static_cast<std::size_t>(matrix[i] - 2)])
         .push_back(heat[i]);
   }
-  const SobolIndices expected = sobol_indices(direct);
+  const SobolIndices expected = EstimateSobolIndices(direct);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(h.indices.first_order[i].estimate, expected.first_order[i].estimate);
     EXPECT_EQ(h.indices.total[i].lower, expected.total[i].lower);
@@ -577,7 +576,7 @@ TEST(Report, SobolIndicesOfASaltelliStore) {
   EXPECT_EQ(dq.indices.total[1].estimate, 0.0);
   EXPECT_EQ(dq.indices.first_order[1].estimate, 0.0);
   EXPECT_TRUE(std::isnan(a.outputs[2].indices.total[0].estimate));  // constant output
-  const nlohmann::json j = report_json(r);
+  const nlohmann::json j = ReportJson(r);
   EXPECT_EQ(j["sobol"]["groups_failed"], 1);
   EXPECT_EQ(j["sobol"]["outputs"]["margin_heat_rate"]["groups_used"], kRows - 2);
   EXPECT_DOUBLE_EQ(
@@ -589,10 +588,10 @@ TEST(Report, PlainMonteCarloStoreSaysWhyNoSobolIndices) {
   ScratchDir dir;
   const std::string path = dir / "plain.h5";
   testing::WriteFixtureStore(path);
-  const Report r = build_report(read_store(path));
+  const Report r = BuildReport(ReadStore(path));
   EXPECT_FALSE(r.sobol.has_value());
   EXPECT_NE(r.sobol_note.find("plain Monte Carlo"), std::string::npos) << r.sobol_note;
-  const nlohmann::json j = report_json(r);
+  const nlohmann::json j = ReportJson(r);
   EXPECT_TRUE(j["sobol"].is_null());
   EXPECT_EQ(j["sobol_note"], r.sobol_note);
 }
@@ -615,7 +614,7 @@ TEST(Report, SaltelliStoreWithoutItsDesignColumnsIsBadInput) {
     f.Close();
   }
   try {
-    read_store(dir / "bad.h5");
+    ReadStore(dir / "bad.h5");
     FAIL() << "no InputError";
   } catch (const InputError& e) {
     // x2 is not an input column of the store.

@@ -26,7 +26,7 @@ TEST(StandardizedRegression, MatchesNumpyLeastSquares) {
     for (const char* column : {"x0", "x1", "x2", "x3"}) x.emplace_back(ref.values(name, column));
     for (const bool ranks : {false, true}) {
       const std::string tag = ranks ? "srrc" : "src";
-      const RegressionResult r = standardized_regression(y, x, ranks);
+      const RegressionResult r = StandardizedRegression(y, x, ranks);
       const std::vector<double>& expected = ref.values(name, tag);
       ASSERT_EQ(r.coefficients.size(), expected.size());
       for (std::size_t j = 0; j < expected.size(); ++j) {
@@ -46,7 +46,7 @@ TEST(StandardizedRegression, LinearResponseIsExplainedExactly) {
     x1.push_back(std::cos(1.3 * i) * 4.0);
     y.push_back(3.0 * x0.back() - x1.back());
   }
-  const RegressionResult r = standardized_regression(y, {x0, x1}, false);
+  const RegressionResult r = StandardizedRegression(y, {x0, x1}, false);
   EXPECT_NEAR(r.r_squared, 1.0, 1e-12);
   // With exact linearity, sum_j SRC_j^2 + cross terms = 1; check the ratio
   // SRC_0 / SRC_1 = (3 sd0) / (-sd1).
@@ -65,13 +65,13 @@ TEST(StandardizedRegression, ConstantInputAndTooFewRowsGiveNaN) {
   const std::vector<double> y{1, 3, 2, 5, 4, 7};
   const std::vector<double> c(6, 2.0);
   const std::vector<double> x{0.1, 0.35, 0.2, 0.6, 0.4, 0.8};
-  const RegressionResult r = standardized_regression(y, {x, c}, false);
+  const RegressionResult r = StandardizedRegression(y, {x, c}, false);
   EXPECT_TRUE(std::isnan(r.coefficients[1]));
   EXPECT_TRUE(std::isfinite(r.coefficients[0]));
-  const RegressionResult few = standardized_regression(
+  const RegressionResult few = StandardizedRegression(
       std::span(y).first(3), {std::span(x).first(3), std::span(c).first(3)}, false);
   EXPECT_TRUE(std::isnan(few.r_squared));
-  EXPECT_THROW(standardized_regression(y, {std::span(x).first(3)}, false), ApiError);
+  EXPECT_THROW(StandardizedRegression(y, {std::span(x).first(3)}, false), ApiError);
 }
 
 TEST(MonteCarloFiltering, MatchesScipyKs) {
@@ -80,7 +80,7 @@ TEST(MonteCarloFiltering, MatchesScipyKs) {
     SCOPED_TRACE(name);
     std::vector<bool> held;
     for (const double h : ref.values(name, "held")) held.push_back(h != 0.0);
-    const FilteringResult f = monte_carlo_filtering(ref.values(name, "x"), held);
+    const FilteringResult f = MonteCarloFiltering(ref.values(name, "x"), held);
     const std::vector<double>& ks = ref.values(name, "ks");
     EXPECT_EQ(f.held, ref.values(name, "groups")[0]);
     EXPECT_EQ(f.broke, ref.values(name, "groups")[1]);
@@ -91,16 +91,16 @@ TEST(MonteCarloFiltering, MatchesScipyKs) {
   // The driving input separates the groups; the other does not.
   std::vector<bool> held;
   for (const double h : ref.values("filter_0", "held")) held.push_back(h != 0.0);
-  EXPECT_LT(monte_carlo_filtering(ref.values("filter_0", "x"), held).ks.p_value, 1e-6);
-  EXPECT_GT(monte_carlo_filtering(ref.values("filter_1", "x"), held).ks.p_value, 0.01);
+  EXPECT_LT(MonteCarloFiltering(ref.values("filter_0", "x"), held).ks.p_value, 1e-6);
+  EXPECT_GT(MonteCarloFiltering(ref.values("filter_1", "x"), held).ks.p_value, 0.01);
 }
 
 TEST(MonteCarloFiltering, EmptyGroupGivesNaN) {
   const std::vector<double> x{1, 2, 3};
-  const FilteringResult f = monte_carlo_filtering(x, {true, true, true});
+  const FilteringResult f = MonteCarloFiltering(x, {true, true, true});
   EXPECT_EQ(f.broke, 0u);
   EXPECT_TRUE(std::isnan(f.ks.p_value));
-  EXPECT_THROW(monte_carlo_filtering(x, {true}), ApiError);
+  EXPECT_THROW(MonteCarloFiltering(x, {true}), ApiError);
 }
 
 TEST(ContainmentRadii, MatchNumpyPercentileOfRadialDistance) {
@@ -109,18 +109,18 @@ TEST(ContainmentRadii, MatchNumpyPercentileOfRadialDistance) {
   for (const char* name : {"normal_400", "skewed_300", "heavy_200", "small_24"}) {
     SCOPED_TRACE(name);
     const std::vector<ContainmentRadius> r =
-        containment_radii(ref.values(name, "x"), ref.values(name, "y"), probs);
+        ContainmentRadii(ref.values(name, "x"), ref.values(name, "y"), probs);
     const std::vector<double>& expected = ref.values(name, "radii");
     ASSERT_EQ(r.size(), 3u);
     for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(r[i].radius, expected[i], 1e-12);
   }
   // n (1 - p) >= 1 marks a supported radius: 24 points support 90 % but not 99 %.
   const std::vector<ContainmentRadius> small =
-      containment_radii(ref.values("small_24", "x"), ref.values("small_24", "y"), probs);
+      ContainmentRadii(ref.values("small_24", "x"), ref.values("small_24", "y"), probs);
   EXPECT_TRUE(small[1].supported);
   EXPECT_FALSE(small[2].supported);
-  EXPECT_THROW(containment_radii(std::vector<double>{1.0}, std::vector<double>{1.0},
-                                 std::vector<double>{1.0}),
+  EXPECT_THROW(ContainmentRadii(std::vector<double>{1.0}, std::vector<double>{1.0},
+                                std::vector<double>{1.0}),
                ApiError);
 }
 
@@ -135,7 +135,7 @@ TEST(ContainmentRadii, CircleOfPointsHasItsRadius) {
       y.push_back(r * std::sin(0.6 * k));
     }
   }
-  const std::vector<ContainmentRadius> c = containment_radii(x, y, std::vector<double>{0.5});
+  const std::vector<ContainmentRadius> c = ContainmentRadii(x, y, std::vector<double>{0.5});
   EXPECT_NEAR(c[0].radius, 5.5, 1e-12);
 }
 
@@ -143,7 +143,7 @@ TEST(MardiaNormality, MatchesTextbookFormulas) {
   const ReferenceData ref("sensitivity.csv");
   for (const char* name : {"normal_400", "skewed_300", "heavy_200", "small_24"}) {
     SCOPED_TRACE(name);
-    const NormalityTest t = mardia_normality(ref.values(name, "x"), ref.values(name, "y"));
+    const NormalityTest t = MardiaNormality(ref.values(name, "x"), ref.values(name, "y"));
     const std::vector<double>& m = ref.values(name, "mardia");
     EXPECT_NEAR(t.skewness, m[0], 1e-10 * std::abs(m[0]) + 1e-13);
     EXPECT_NEAR(t.skewness_statistic, m[1], 1e-10 * std::abs(m[1]) + 1e-12);
@@ -153,27 +153,26 @@ TEST(MardiaNormality, MatchesTextbookFormulas) {
     EXPECT_NEAR(t.kurtosis_p_value, m[5], 1e-9 * m[5] + 1e-15);
   }
   // The normal sample passes at 5 %, the skewed and heavy-tailed ones do not.
-  EXPECT_TRUE(
-      mardia_normality(ref.values("normal_400", "x"), ref.values("normal_400", "y")).normal);
+  EXPECT_TRUE(MardiaNormality(ref.values("normal_400", "x"), ref.values("normal_400", "y")).normal);
   EXPECT_FALSE(
-      mardia_normality(ref.values("skewed_300", "x"), ref.values("skewed_300", "y")).normal);
-  EXPECT_FALSE(mardia_normality(ref.values("heavy_200", "x"), ref.values("heavy_200", "y")).normal);
+      MardiaNormality(ref.values("skewed_300", "x"), ref.values("skewed_300", "y")).normal);
+  EXPECT_FALSE(MardiaNormality(ref.values("heavy_200", "x"), ref.values("heavy_200", "y")).normal);
 }
 
 TEST(MardiaNormality, DegenerateSamplesAreNotNormal) {
   const std::vector<double> x{1, 2, 3, 4};
   const std::vector<double> y{2, 4, 6, 8};  // collinear: singular covariance
-  const NormalityTest t = mardia_normality(x, y);
+  const NormalityTest t = MardiaNormality(x, y);
   EXPECT_FALSE(t.normal);
   EXPECT_TRUE(std::isnan(t.skewness));
-  EXPECT_FALSE(mardia_normality(std::vector<double>{1, kNaN}, std::vector<double>{1, 2}).normal);
-  EXPECT_THROW(mardia_normality(x, y, 1.5), ApiError);
+  EXPECT_FALSE(MardiaNormality(std::vector<double>{1, kNaN}, std::vector<double>{1, 2}).normal);
+  EXPECT_THROW(MardiaNormality(x, y, 1.5), ApiError);
 }
 
 TEST(ConvexHull, KeepsTheCornersOfASquare) {
   std::vector<std::pair<double, double>> p{{0, 0}, {2, 0},     {2, 2}, {0, 2},   {1, 1},
                                            {1, 0}, {0.5, 1.5}, {2, 2}, {kNaN, 0}};
-  const auto hull = convex_hull(p);
+  const auto hull = ConvexHull(p);
   const std::vector<std::pair<double, double>> expected{{0, 0}, {2, 0}, {2, 2}, {0, 2}};
   EXPECT_EQ(hull, expected);
 }

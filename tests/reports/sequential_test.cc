@@ -25,9 +25,8 @@ TEST(MixtureMartingale, MatchesScipyBetaln) {
     const std::vector<double>& r = ref.values(name, "row");
     const auto k = static_cast<std::uint64_t>(r[0]);
     const auto n = static_cast<std::uint64_t>(r[1]);
-    EXPECT_NEAR(log_mixture_martingale(k, n, r[2], r[3], r[4]), r[6],
-                1e-9 * std::abs(r[6]) + 1e-10);
-    const Interval cs = mixture_confidence_interval(k, n, r[5], r[3], r[4]);
+    EXPECT_NEAR(LogMixtureMartingale(k, n, r[2], r[3], r[4]), r[6], 1e-9 * std::abs(r[6]) + 1e-10);
+    const Interval cs = MixtureConfidenceInterval(k, n, r[5], r[3], r[4]);
     EXPECT_NEAR(cs.lower, r[7], 1e-9);
     EXPECT_NEAR(cs.upper, r[8], 1e-9);
   }
@@ -39,7 +38,7 @@ TEST(MixtureMartingale, IncrementalEvidenceEqualsClosedForm) {
   std::bernoulli_distribution trial(0.96);
   for (int i = 0; i < 500; ++i) c.add(trial(rng));
   EXPECT_NEAR(c.log_evidence(),
-              log_mixture_martingale(c.held(), c.trials(), 0.97, c.prior_a(), c.prior_b()), 1e-9);
+              LogMixtureMartingale(c.held(), c.trials(), 0.97, c.prior_a(), c.prior_b()), 1e-9);
 }
 
 // The fractions of `sequences` Bernoulli(p) sequences of up to `horizon`
@@ -100,8 +99,7 @@ TEST(SequentialCriterion, NaiveRepeatedClopperPearsonExceedsNominal) {
     for (std::uint64_t n = 1; n <= 2000; ++n) {
       held += trial(rng) ? 1u : 0u;
       if (n % 20 != 0) continue;
-      if (clopper_pearson_lower(held, n, 0.95) > 0.9 ||
-          clopper_pearson_upper(held, n, 0.95) < 0.9) {
+      if (ClopperPearsonLower(held, n, 0.95) > 0.9 || ClopperPearsonUpper(held, n, 0.95) < 0.9) {
         ++decided;
         break;
       }
@@ -145,11 +143,11 @@ TEST(SequentialCriterion, CleanCampaignDemonstratesWhereTheClosedFormSays) {
   EXPECT_EQ(c.decided_at(), expected);
   EXPECT_EQ(expected, 1122u);  // the figure sequential.h quotes
   // Clopper-Pearson at a fixed, planned size needs fewer.
-  EXPECT_EQ(demonstration_trials(t, 0.95, 0), 1109u);
+  EXPECT_EQ(DemonstrationTrials(t, 0.95, 0), 1109u);
 }
 
 TEST(SequentialStop, GateIsDecidedByAFailureOrByEveryCriterionHolding) {
-  const Criteria criteria = parse_criteria(
+  const Criteria criteria = ParseCriteria(
       "criteria:\n"
       "  - constraint: heat_rate\n"
       "    probability_at_least: 0.9\n"
@@ -177,9 +175,9 @@ TEST(SequentialStop, GateIsDecidedByAFailureOrByEveryCriterionHolding) {
     EXPECT_EQ(stop.decided_at(), stop.criteria()[0].decided_at());
     EXPECT_NE(stop.rule().find("Beta("), std::string::npos);
   }
-  EXPECT_THROW(SequentialStop(parse_criteria("criteria:\n  - metric: miss_distance_m\n"
-                                             "    statistic: max\n    at_most: 1\n",
-                                             "stats.yaml")),
+  EXPECT_THROW(SequentialStop(ParseCriteria("criteria:\n  - metric: miss_distance_m\n"
+                                            "    statistic: max\n    at_most: 1\n",
+                                            "stats.yaml")),
                InputError);
   EXPECT_THROW(SequentialCriterion("c", "all", 1.0, 0.05), ApiError);
 }

@@ -78,7 +78,7 @@ TEST(SobolIndices, IshigamiMatchesTheClosedForm) {
   const SaltelliOutputs y = Evaluate(Ishigami, 3, 1 << 15, 7, OnMinusPiPi);
   SobolOptions o;
   o.bootstrap_resamples = 200;
-  const SobolIndices s = sobol_indices(y, o);
+  const SobolIndices s = EstimateSobolIndices(y, o);
   ASSERT_EQ(s.rows, std::size_t{1} << 15);
   const double v_exact = 49.0 / 8.0 + 0.1 * std::pow(std::numbers::pi, 4) / 5.0 +
                          0.01 * std::pow(std::numbers::pi, 8) / 18.0 + 0.5;
@@ -118,7 +118,7 @@ TEST(SobolIndices, LinearModelMatchesTheClosedForm) {
     return 0.5 * (lo + hi);
   };
   const SaltelliOutputs y = Evaluate(linear, 4, 20000, 11, normal);
-  const SobolIndices s = sobol_indices(y);
+  const SobolIndices s = EstimateSobolIndices(y);
   const double sum = 1.0 + 4.0 + 9.0;
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_NEAR(s.first_order[i].estimate, c[i] * c[i] / sum, 0.02) << i;
@@ -135,11 +135,11 @@ TEST(SobolIndices, LinearModelMatchesTheClosedForm) {
 
 TEST(SobolIndices, AreInvariantUnderScalingAndShiftingTheOutput) {
   SaltelliOutputs y = Evaluate(Ishigami, 3, 500, 3, OnMinusPiPi);
-  const SobolIndices s = sobol_indices(y);
+  const SobolIndices s = EstimateSobolIndices(y);
   for (auto* v : {&y.a, &y.b, &y.ab[0], &y.ab[1], &y.ab[2]}) {
     for (double& x : *v) x = -4.0 * x + 1e3;
   }
-  const SobolIndices t = sobol_indices(y);
+  const SobolIndices t = EstimateSobolIndices(y);
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_NEAR(t.first_order[i].estimate, s.first_order[i].estimate, 1e-9);
     EXPECT_NEAR(t.total[i].estimate, s.total[i].estimate, 1e-9);
@@ -162,7 +162,7 @@ TEST(SobolIndices, BootstrapIntervalsCoverTheExactValue) {
     const SaltelliOutputs y =
         Evaluate(linear, 2, 200, 1000 + static_cast<std::uint64_t>(k), [](double u) { return u; });
     o.bootstrap_seed = static_cast<std::uint64_t>(k);
-    const SobolIndices s = sobol_indices(y, o);
+    const SobolIndices s = EstimateSobolIndices(y, o);
     covered_total += s.total[1].lower <= 0.8 && 0.8 <= s.total[1].upper;
     covered_first += s.first_order[1].lower <= 0.8 && 0.8 <= s.first_order[1].upper;
   }
@@ -176,7 +176,7 @@ TEST(SobolIndices, ConstantOutputHasNoIndices) {
   y.a = {1.0, 1.0, 1.0};
   y.b = y.a;
   y.ab = {y.a};
-  const SobolIndices s = sobol_indices(y);
+  const SobolIndices s = EstimateSobolIndices(y);
   EXPECT_EQ(s.variance, 0.0);
   EXPECT_TRUE(std::isnan(s.first_order[0].estimate));
   EXPECT_TRUE(std::isnan(s.total[0].upper));
@@ -186,18 +186,18 @@ TEST(SobolIndices, RejectsBadInput) {
   SaltelliOutputs y;
   y.a = {1.0, 2.0};
   y.b = {2.0, 1.0};
-  EXPECT_THROW(sobol_indices(y), ApiError);  // no A_B matrix
+  EXPECT_THROW(EstimateSobolIndices(y), ApiError);  // no A_B matrix
   y.ab = {{1.0}};
-  EXPECT_THROW(sobol_indices(y), ApiError);  // lengths differ
+  EXPECT_THROW(EstimateSobolIndices(y), ApiError);  // lengths differ
   y.ab = {{1.0, std::numeric_limits<double>::quiet_NaN()}};
-  EXPECT_THROW(sobol_indices(y), ApiError);
+  EXPECT_THROW(EstimateSobolIndices(y), ApiError);
   y.ab = {{1.0, 2.0}};
   SobolOptions o;
   o.confidence = 1.0;
-  EXPECT_THROW(sobol_indices(y, o), ApiError);
+  EXPECT_THROW(EstimateSobolIndices(y, o), ApiError);
   o.confidence = 0.95;
   o.bootstrap_resamples = 0;
-  EXPECT_THROW(sobol_indices(y, o), ApiError);
+  EXPECT_THROW(EstimateSobolIndices(y, o), ApiError);
 }
 
 }  // namespace

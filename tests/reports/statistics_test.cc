@@ -37,7 +37,7 @@ TEST(Summarize, MatchesNumpyOnReferenceSamples) {
     SCOPED_TRACE(name);
     const std::vector<double>& x = ref.values(name, "x");
     const std::vector<double>& percents = ref.values(name, "percents");
-    const SampleSummary s = summarize(x, percents);
+    const SampleSummary s = Summarize(x, percents);
     EXPECT_EQ(s.count, ref.count(name, "count"));
     EXPECT_EQ(s.nan_count, ref.count(name, "nan_count"));
     const double scale = mean_abs(x);
@@ -64,7 +64,7 @@ TEST(Summarize, MatchesNumpyOnReferenceSamples) {
 TEST(Summarize, LargeOffsetKeepsTheSpread) {
   // 1e9 plus noise of 1e-3: a one-pass sum of squares would lose every digit.
   const ReferenceData ref("summary.csv");
-  const SampleSummary s = summarize(ref.values("offset_1e9", "x"));
+  const SampleSummary s = Summarize(ref.values("offset_1e9", "x"));
   const double exact = ref.scalar("offset_1e9", "std");
   EXPECT_GT(exact, 5e-4);
   EXPECT_NEAR(s.std, exact, 1e-9 * exact);
@@ -74,7 +74,7 @@ TEST(Summarize, LargeOffsetKeepsTheSpread) {
 TEST(Summarize, DefaultPercentilesAreTheReportOnes) {
   std::vector<double> x(1000);
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<double>(i + 1);
-  const SampleSummary s = summarize(x);
+  const SampleSummary s = Summarize(x);
   ASSERT_EQ(s.percentiles.size(), 6u);
   const double expected_percents[] = {1.0, 5.0, 50.0, 95.0, 99.0, 99.865};
   // For 1..1000 the linear percentile is 1 + 999 p / 100.
@@ -88,7 +88,7 @@ TEST(Summarize, DefaultPercentilesAreTheReportOnes) {
 
 TEST(Summarize, EmptyAndAllNanSamplesGiveNan) {
   for (const std::vector<double>& x : {std::vector<double>{}, std::vector<double>{kNaN, kNaN}}) {
-    const SampleSummary s = summarize(x);
+    const SampleSummary s = Summarize(x);
     EXPECT_EQ(s.count, 0u);
     EXPECT_EQ(s.nan_count, x.size());
     EXPECT_TRUE(std::isnan(s.mean));
@@ -101,22 +101,22 @@ TEST(Summarize, EmptyAndAllNanSamplesGiveNan) {
 }
 
 TEST(Summarize, InfinitiesAreOrderedValues) {
-  const SampleSummary s = summarize(std::vector<double>{1.0, kInf, 2.0, kNaN});
+  const SampleSummary s = Summarize(std::vector<double>{1.0, kInf, 2.0, kNaN});
   EXPECT_EQ(s.count, 3u);
   EXPECT_EQ(s.mean, kInf);
   EXPECT_TRUE(std::isnan(s.std));
   EXPECT_EQ(s.min, 1.0);
   EXPECT_EQ(s.max, kInf);
   EXPECT_EQ(s.percentiles[2].value, 2.0);  // the median
-  EXPECT_TRUE(std::isnan(summarize(std::vector<double>{-kInf, kInf}).mean));
+  EXPECT_TRUE(std::isnan(Summarize(std::vector<double>{-kInf, kInf}).mean));
 }
 
 TEST(Summarize, RejectsPercentsOutsideRange) {
   const std::vector<double> x{1.0, 2.0};
   for (double bad : {-0.1, 100.5, kNaN}) {
     const std::vector<double> p{50.0, bad};
-    EXPECT_THROW(summarize(x, p), ApiError);
-    EXPECT_THROW(percentiles(x, p), ApiError);
+    EXPECT_THROW(Summarize(x, p), ApiError);
+    EXPECT_THROW(Percentiles(x, p), ApiError);
   }
 }
 
@@ -125,32 +125,32 @@ TEST(Percentiles, MatchNumpyAtArbitraryPercents) {
   const std::vector<double>& x = ref.values("random_percents_257", "x");
   const std::vector<double>& ps = ref.values("random_percents_257", "percents");
   const std::vector<double>& expected = ref.values("random_percents_257", "percentiles");
-  const std::vector<double> got = percentiles(x, ps);
+  const std::vector<double> got = Percentiles(x, ps);
   ASSERT_EQ(got.size(), expected.size());
   for (std::size_t i = 0; i < got.size(); ++i) EXPECT_DOUBLE_EQ(got[i], expected[i]) << ps[i];
 }
 
 TEST(Percentiles, SmallKnownValues) {
   const std::vector<double> x{4.0, 1.0, 3.0, 2.0};
-  EXPECT_DOUBLE_EQ(median(x), 2.5);
+  EXPECT_DOUBLE_EQ(Median(x), 2.5);
   const std::vector<double> sorted{1.0, 2.0, 3.0, 4.0};
-  EXPECT_DOUBLE_EQ(percentile_of_sorted(sorted, 0.0), 1.0);
-  EXPECT_DOUBLE_EQ(percentile_of_sorted(sorted, 100.0), 4.0);
-  EXPECT_DOUBLE_EQ(percentile_of_sorted(sorted, 25.0), 1.75);
-  EXPECT_DOUBLE_EQ(percentile_of_sorted(sorted, 90.0), 3.7);
+  EXPECT_DOUBLE_EQ(PercentileOfSorted(sorted, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(PercentileOfSorted(sorted, 100.0), 4.0);
+  EXPECT_DOUBLE_EQ(PercentileOfSorted(sorted, 25.0), 1.75);
+  EXPECT_DOUBLE_EQ(PercentileOfSorted(sorted, 90.0), 3.7);
   const std::vector<double> with_inf{1.0, kInf, kInf};
-  EXPECT_EQ(percentile_of_sorted(with_inf, 75.0), kInf);
-  EXPECT_THROW(percentile_of_sorted(std::vector<double>{}, 50.0), ApiError);
-  EXPECT_THROW(median(std::vector<double>{kNaN}), ApiError);
-  EXPECT_THROW(percentiles(std::vector<double>{}, std::vector<double>{50.0}), ApiError);
+  EXPECT_EQ(PercentileOfSorted(with_inf, 75.0), kInf);
+  EXPECT_THROW(PercentileOfSorted(std::vector<double>{}, 50.0), ApiError);
+  EXPECT_THROW(Median(std::vector<double>{kNaN}), ApiError);
+  EXPECT_THROW(Percentiles(std::vector<double>{}, std::vector<double>{50.0}), ApiError);
 }
 
 TEST(AverageRanks, TiesShareTheirMeanRank) {
   const std::vector<double> x{10.0, 20.0, 20.0, 30.0, 5.0, 20.0};
-  const std::vector<double> r = average_ranks(x);
+  const std::vector<double> r = AverageRanks(x);
   const std::vector<double> expected{2.0, 4.0, 4.0, 6.0, 1.0, 4.0};
   EXPECT_EQ(r, expected);
-  EXPECT_THROW(average_ranks(std::vector<double>{1.0, kNaN}), ApiError);
+  EXPECT_THROW(AverageRanks(std::vector<double>{1.0, kNaN}), ApiError);
 }
 
 TEST(Spearman, MatchesScipy) {
@@ -159,7 +159,7 @@ TEST(Spearman, MatchesScipy) {
     SCOPED_TRACE(name);
     const std::vector<double>& x = ref.values(name, "x");
     const std::vector<double>& y = ref.values(name, "y");
-    const RankCorrelation r = spearman(x, y);
+    const RankCorrelation r = Spearman(x, y);
     EXPECT_EQ(r.count, ref.count(name, "count"));
     const double rho = ref.scalar(name, "rho");
     EXPECT_NEAR(r.rho, rho, 1e-12);
@@ -174,30 +174,30 @@ TEST(Spearman, MatchesScipy) {
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (!std::isnan(x[i]) && !std::isnan(y[i])) kept.push_back(x[i]);
     }
-    EXPECT_EQ(average_ranks(kept), ref.values(name, "ranks_x"));
+    EXPECT_EQ(AverageRanks(kept), ref.values(name, "ranks_x"));
   }
 }
 
 TEST(Spearman, DegenerateInputs) {
   const std::vector<double> x{1.0, 2.0, 3.0, 4.0};
   const std::vector<double> constant{2.0, 2.0, 2.0, 2.0};
-  const RankCorrelation c = spearman(x, constant);
+  const RankCorrelation c = Spearman(x, constant);
   EXPECT_TRUE(std::isnan(c.rho));
   EXPECT_TRUE(std::isnan(c.p_value));
   const RankCorrelation two =
-      spearman(std::vector<double>{1.0, 2.0, kNaN}, std::vector<double>{3.0, 1.0, 7.0});
+      Spearman(std::vector<double>{1.0, 2.0, kNaN}, std::vector<double>{3.0, 1.0, 7.0});
   EXPECT_EQ(two.count, 2u);
   EXPECT_DOUBLE_EQ(two.rho, -1.0);
   EXPECT_TRUE(std::isnan(two.p_value));
   const std::vector<double> cubes{1.0, 8.0, 27.0, 64.0};
-  const RankCorrelation perfect = spearman(x, cubes);
+  const RankCorrelation perfect = Spearman(x, cubes);
   EXPECT_DOUBLE_EQ(perfect.rho, 1.0);
   EXPECT_EQ(perfect.p_value, 0.0);
-  EXPECT_THROW(spearman(x, std::vector<double>{1.0}), ApiError);
+  EXPECT_THROW(Spearman(x, std::vector<double>{1.0}), ApiError);
 }
 
 TEST(EmpiricalCdf, StepsAtDistinctValues) {
-  const EmpiricalCdf cdf = empirical_cdf(std::vector<double>{3.0, 1.0, kNaN, 2.0, 2.0});
+  const EmpiricalCdf cdf = MakeEmpiricalCdf(std::vector<double>{3.0, 1.0, kNaN, 2.0, 2.0});
   EXPECT_EQ(cdf.count, 4u);
   EXPECT_EQ(cdf.nan_count, 1u);
   EXPECT_EQ(cdf.values, (std::vector<double>{1.0, 2.0, 3.0}));
@@ -208,7 +208,7 @@ TEST(EmpiricalCdf, StepsAtDistinctValues) {
   EXPECT_EQ(cdf(3.0), 1.0);
   EXPECT_EQ(cdf(kInf), 1.0);
   EXPECT_THROW(cdf(kNaN), ApiError);
-  EXPECT_THROW(empirical_cdf(std::vector<double>{kNaN})(0.0), ApiError);
+  EXPECT_THROW(MakeEmpiricalCdf(std::vector<double>{kNaN})(0.0), ApiError);
 }
 
 TEST(Histogram, MatchesNumpy) {
@@ -217,7 +217,7 @@ TEST(Histogram, MatchesNumpy) {
     if (name == "explicit_edges") continue;
     SCOPED_TRACE(name);
     const std::vector<double>& x = ref.values(name, "x");
-    const Histogram h = histogram(x, static_cast<std::size_t>(ref.count(name, "bins")));
+    const Histogram h = MakeHistogram(x, static_cast<std::size_t>(ref.count(name, "bins")));
     const std::vector<double>& edges = ref.values(name, "edges");
     const std::vector<double>& counts = ref.values(name, "counts");
     ASSERT_EQ(h.edges.size(), edges.size());
@@ -231,7 +231,7 @@ TEST(Histogram, MatchesNumpy) {
     EXPECT_EQ(h.outside, 0u);
     EXPECT_EQ(total + h.nan_count, x.size());
 
-    const EmpiricalCdf cdf = empirical_cdf(x);
+    const EmpiricalCdf cdf = MakeEmpiricalCdf(x);
     const std::vector<double>& at = ref.values(name, "cdf_at");
     const std::vector<double>& expected = ref.values(name, "cdf");
     for (std::size_t i = 0; i < at.size(); ++i) EXPECT_DOUBLE_EQ(cdf(at[i]), expected[i]);
@@ -241,7 +241,7 @@ TEST(Histogram, MatchesNumpy) {
 TEST(Histogram, ExplicitEdgesMatchNumpy) {
   const ReferenceData ref("histogram.csv");
   const Histogram h =
-      histogram(ref.values("explicit_edges", "x"), ref.values("explicit_edges", "edges"));
+      MakeHistogram(ref.values("explicit_edges", "x"), ref.values("explicit_edges", "edges"));
   const std::vector<double>& counts = ref.values("explicit_edges", "counts");
   ASSERT_EQ(h.counts.size(), counts.size());
   for (std::size_t i = 0; i < counts.size(); ++i) {
@@ -251,16 +251,16 @@ TEST(Histogram, ExplicitEdgesMatchNumpy) {
 }
 
 TEST(Histogram, EdgeCasesAndMisuse) {
-  const Histogram empty = histogram(std::vector<double>{kNaN}, 2);
+  const Histogram empty = MakeHistogram(std::vector<double>{kNaN}, 2);
   EXPECT_EQ(empty.edges, (std::vector<double>{0.0, 0.5, 1.0}));
   EXPECT_EQ(empty.counts, (std::vector<std::size_t>{0, 0}));
   EXPECT_EQ(empty.nan_count, 1u);
-  EXPECT_THROW(histogram(std::vector<double>{1.0}, 0), ApiError);
-  EXPECT_THROW(histogram(std::vector<double>{1.0, kInf}, 3), ApiError);
+  EXPECT_THROW(MakeHistogram(std::vector<double>{1.0}, 0), ApiError);
+  EXPECT_THROW(MakeHistogram(std::vector<double>{1.0, kInf}, 3), ApiError);
   const std::vector<double> x{1.0};
-  EXPECT_THROW(histogram(x, std::vector<double>{1.0}), ApiError);
-  EXPECT_THROW(histogram(x, std::vector<double>{0.0, 2.0, 2.0}), ApiError);
-  EXPECT_THROW(histogram(x, std::vector<double>{0.0, kInf}), ApiError);
+  EXPECT_THROW(MakeHistogram(x, std::vector<double>{1.0}), ApiError);
+  EXPECT_THROW(MakeHistogram(x, std::vector<double>{0.0, 2.0, 2.0}), ApiError);
+  EXPECT_THROW(MakeHistogram(x, std::vector<double>{0.0, kInf}), ApiError);
 }
 
 }  // namespace

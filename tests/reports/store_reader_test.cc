@@ -23,7 +23,7 @@ using testing::WriteFixtureStore;
 // The InputError that reading the store throws, or a failure.
 InputError ReadError(const std::string& path) {
   try {
-    read_store(path);
+    ReadStore(path);
   } catch (const InputError& e) {
     return e;
   }
@@ -36,7 +36,7 @@ TEST(StoreReader, LoadsEverySchemaPart) {
   WriteFixtureStore(dir / "c.h5");
   ReadOptions options;
   options.trajectories = true;
-  const Store s = read_store(dir / "c.h5", options);
+  const Store s = ReadStore(dir / "c.h5", options);
   EXPECT_EQ(s.trials(), 400u);
   EXPECT_EQ(s.failed(), 7u);
   EXPECT_EQ(s.corridor_version, "0.1.0-fixture");
@@ -70,13 +70,13 @@ TEST(StoreReader, LoadsEverySchemaPart) {
 TEST(StoreReader, TrajectoriesAreListedButNotLoadedByDefault) {
   ScratchDir dir;
   WriteFixtureStore(dir / "c.h5");
-  const Store s = read_store(dir / "c.h5");
+  const Store s = ReadStore(dir / "c.h5");
   EXPECT_EQ(s.trajectory_trials.size(), 20u);
   EXPECT_TRUE(s.trajectories.empty());
   ReadOptions few;
   few.trajectories = true;
   few.max_trajectories = 5;
-  EXPECT_EQ(read_store(dir / "c.h5", few).trajectories.size(), 5u);
+  EXPECT_EQ(ReadStore(dir / "c.h5", few).trajectories.size(), 5u);
 }
 
 // /nominal (the campaign's reference or nominal flight) is read with the
@@ -96,10 +96,10 @@ TEST(StoreReader, ReadsTheNominalTrajectoryAndTheCorridorPlotDrawsIt) {
     g.WriteDataset<double>("speed_m_s", speed);
     f.Close();
   }
-  EXPECT_FALSE(read_store(dir / "c.h5").nominal.has_value());
+  EXPECT_FALSE(ReadStore(dir / "c.h5").nominal.has_value());
   ReadOptions with;
   with.trajectories = true;
-  const Store s = read_store(dir / "c.h5", with);
+  const Store s = ReadStore(dir / "c.h5", with);
   ASSERT_TRUE(s.nominal.has_value());
   EXPECT_EQ(s.nominal_source, "reference");
   EXPECT_EQ(s.nominal->trial_index, -1);
@@ -110,7 +110,7 @@ TEST(StoreReader, ReadsTheNominalTrajectoryAndTheCorridorPlotDrawsIt) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
     GTEST_SKIP() << "gnuplot is not installed: plots not drawn";
   }
-  const PlotSet plots = render_plots(s, build_report(s));
+  const PlotSet plots = RenderPlots(s, BuildReport(s));
   int drawn = 0;
   for (const Plot& p : plots.plots) {
     if (p.id == "altitude_speed" || p.id == "altitude_time") {
@@ -129,7 +129,7 @@ TEST(StoreReader, OptionalPartsMayBeAbsent) {
   o.drop_columns = {"miss_distance_m", "inputs/cd"};
   o.drop_attributes = {"limit_heat_rate_W_m2", "target_latitude_deg", "complete", "guidance"};
   WriteFixtureStore(dir / "c.h5", o);
-  const Store s = read_store(dir / "c.h5");
+  const Store s = ReadStore(dir / "c.h5");
   EXPECT_FALSE(s.cycles.has_value());
   EXPECT_TRUE(s.trajectory_trials.empty());
   EXPECT_EQ(s.find("miss_distance_m"), nullptr);
@@ -141,9 +141,9 @@ TEST(StoreReader, OptionalPartsMayBeAbsent) {
 
 TEST(StoreReader, MissingOrNonHdf5FilesAreInputErrors) {
   ScratchDir dir;
-  EXPECT_THROW(read_store(dir / "absent.h5"), InputError);
+  EXPECT_THROW(ReadStore(dir / "absent.h5"), InputError);
   { std::ofstream(dir / "text.h5") << "not an HDF5 file\n"; }
-  EXPECT_THROW(read_store(dir / "text.h5"), InputError);
+  EXPECT_THROW(ReadStore(dir / "text.h5"), InputError);
 }
 
 TEST(StoreReader, MissingRequiredColumnNamesIt) {
