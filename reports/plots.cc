@@ -717,8 +717,9 @@ void SobolPlot(const TempDir& dir, const Report& report, PlotSet& set) {
       Header(dir.file("sobol_indices.svg"), 980, 320 * static_cast<int>((panels + 1) / 2));
   s += fmt::format(
       "set multiplot layout {},2\nset style data histogram\nset style histogram errorbars gap 1 "
-      "lw 1\nset style fill solid 0.8 border -1\nset boxwidth 0.9\nset yrange [-0.05:1.05]\n"
-      "set ytics 0.2\nset grid ytics\nset xtics rotate by -30 noenhanced\nset key top right\n"
+      "lw 1\nset style fill solid 0.8 border -1\nset boxwidth 0.9\nset yrange [-0.15:1.25]\n"
+      "set ytics 0.2\nset grid ytics\nset xtics rotate by -30 noenhanced\nset key outside top "
+      "center horizontal\n"
       "set ylabel 'index (1)'\n",
       (panels + 1) / 2);
   for (std::size_t k = 0; k < panels; ++k) {
@@ -734,7 +735,7 @@ void SobolPlot(const TempDir& dir, const Report& report, PlotSet& set) {
     s += fmt::format("set title {}\n", Q(fmt::format("{} ({} rows)", so.output, so.groups_used)));
     s += fmt::format(
         "plot {0} using 2:3:4:xtic(1) title 'first order S_i' lc rgb '#1f4e8c', "
-        "'' using 5:6:7 title 'total S_{{Ti}}' lc rgb '#e08a2c'\n",
+        "'' using 5:6:7 title 'total S_Ti' lc rgb '#e08a2c'\n",
         Q(file));
   }
   s += "unset multiplot\n";

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Renders the main plots of a report as PNG screenshots for docs/img/.
 
-    scripts/reports/screenshots.py REPORT.html OUT_DIR [--chromium chromium]
+    scripts/reports/screenshots.py REPORT.html OUT_DIR [--chromium chromium] [--plots ID,...]
 
 Each plot (<figure id="plot-ID"> in the page written by `corridor report
 --out`) is cut out with its SVG into a page of its own and photographed by
@@ -28,12 +28,14 @@ def main():
     ap.add_argument("report")
     ap.add_argument("out")
     ap.add_argument("--chromium", default=shutil.which("chromium") or "chromium")
+    ap.add_argument("--plots", default=",".join(PLOTS),
+                    help="comma-separated plot ids (default: the main plots)")
     args = ap.parse_args()
     html = open(args.report, encoding="utf-8").read()
     os.makedirs(args.out, exist_ok=True)
     missing = []
     with tempfile.TemporaryDirectory(prefix="corridor-shots-") as tmp:
-        for plot in PLOTS:
+        for plot in args.plots.split(","):
             m = re.search(r'<figure id="plot-%s"[^>]*>\s*(<svg.*?</svg>)' % re.escape(plot), html,
                           re.S)
             if not m:
