@@ -45,7 +45,7 @@ nlohmann::json SummaryJson(const MetricSummary& m) {
 std::vector<MetricSummary> Summaries(const std::vector<NumericColumn>& columns) {
   std::vector<MetricSummary> out;
   out.reserve(columns.size());
-  for (const NumericColumn& c : columns) out.push_back({c.name, c.units, summarize(c.values)});
+  for (const NumericColumn& c : columns) out.push_back({c.name, c.units, Summarize(c.values)});
   return out;
 }
 
@@ -150,11 +150,11 @@ std::optional<Footprint> ComputeFootprint(const Store& store, double probability
     f.downrange_km.push_back(f.east_km[i] * sh + f.north_km[i] * ch);
     f.crossrange_km.push_back(f.east_km[i] * ch - f.north_km[i] * sh);
   }
-  f.containment = containment_radii(f.east_km, f.north_km, std::vector<double>{0.5, 0.9, 0.99});
+  f.containment = ContainmentRadii(f.east_km, f.north_km, std::vector<double>{0.5, 0.9, 0.99});
   // Mardia's skewness costs n^2: above kMaxNormalityPoints the test runs on
   // an evenly spread subsample of that size.
   if (f.count <= kMaxNormalityPoints) {
-    f.normality = mardia_normality(f.east_km, f.north_km, 0.05);
+    f.normality = MardiaNormality(f.east_km, f.north_km, 0.05);
   } else {
     std::vector<double> east;
     std::vector<double> north;
@@ -163,7 +163,7 @@ std::optional<Footprint> ComputeFootprint(const Store& store, double probability
       east.push_back(f.east_km[i]);
       north.push_back(f.north_km[i]);
     }
-    f.normality = mardia_normality(east, north, 0.05);
+    f.normality = MardiaNormality(east, north, 0.05);
   }
   // Empirical contour: hull of the points nearest the mean in Mahalanobis
   // distance.
@@ -183,7 +183,7 @@ std::optional<Footprint> ComputeFootprint(const Store& store, double probability
     for (std::size_t k = 0; k < keep && k < by_distance.size(); ++k) {
       inner.emplace_back(f.east_km[by_distance[k].second], f.north_km[by_distance[k].second]);
     }
-    f.contour_km = convex_hull(std::move(inner));
+    f.contour_km = ConvexHull(std::move(inner));
     if (f.contour_km.size() < 3) f.contour_km.clear();
   }
   return f;
@@ -254,13 +254,88 @@ std::vector<std::size_t> ConvergenceSizes(std::size_t n) {
   return out;
 }
 
+// The Sobol' analysis of a Saltelli-design store (report.h), or nullopt
+// with the reason in `note`.
+std::optional<SobolAnalysis> AnalyseSaltelli(const Store& store, double confidence,
+                                             std::string& note) {
+  if (store.sampling_design.empty()) {
+    note =
+        "Sobol' indices are not shown: they need their own sampling design (campaign key "
+        "sensitivity_design: {method: saltelli, base_samples: N}, docs/reports.md), and this "
+        "campaign drew its trials as plain Monte Carlo, which has no A, B and A_B^(i) "
+        "matrices to pair. The SRC/SRRC above, with their R^2, are the variance decomposition "
+        "for the near-linear case.";
+    return std::nullopt;
+  }
+  SobolAnalysis a;
+  a.design = store.sampling_design;
+  a.base_samples = store.design_base_samples;
+  a.inputs = store.design_inputs;
+  const std::size_t group_size = a.inputs.size() + 2;
+  // Row -> the /trials row of each matrix (npos where not stored).
+  constexpr std::size_t kMissing = static_cast<std::size_t>(-1);
+  std::map<std::int64_t, std::vector<std::size_t>> groups;
+  for (std::size_t r = 0; r < store.trials(); ++r) {
+    auto& g = groups[store.design_row[r]];
+    if (g.empty()) g.assign(group_size, kMissing);
+    g[static_cast<std::size_t>(store.design_matrix[r])] = r;
+  }
+  a.groups = groups.size();
+  std::vector<const std::vector<std::size_t>*> usable;
+  for (const auto& [row, g] : groups) {
+    if (std::find(g.begin(), g.end(), kMissing) != g.end()) {
+      ++a.groups_incomplete;
+      continue;
+    }
+    if (std::any_of(g.begin(), g.end(), [&](std::size_t r) { return store.status[r] != 0; })) {
+      ++a.groups_failed;
+      continue;
+    }
+    usable.push_back(&g);
+  }
+  std::vector<std::string> outputs;
+  for (const char* c : kConstraintNames) outputs.push_back(std::string("margin_") + c);
+  if (store.find("miss_distance_m") != nullptr) outputs.push_back("miss_distance_m");
+  SobolOptions options;
+  options.confidence = confidence;
+  for (const std::string& name : outputs) {
+    const std::vector<double>& y = store.find(name)->values;
+    SaltelliOutputs f;
+    f.ab.assign(a.inputs.size(), {});
+    SobolOutput out;
+    out.output = name;
+    for (const std::vector<std::size_t>* g : usable) {
+      if (!std::all_of(g->begin(), g->end(), [&](std::size_t r) { return std::isfinite(y[r]); })) {
+        ++out.groups_non_finite;
+        continue;
+      }
+      f.a.push_back(y[(*g)[0]]);
+      f.b.push_back(y[(*g)[1]]);
+      for (std::size_t i = 0; i < a.inputs.size(); ++i) f.ab[i].push_back(y[(*g)[2 + i]]);
+    }
+    out.groups_used = f.a.size();
+    if (out.groups_used < 2) continue;
+    out.indices = EstimateSobolIndices(f, options);
+    a.outputs.push_back(std::move(out));
+  }
+  if (a.outputs.empty()) {
+    note = fmt::format(
+        "Sobol' indices are not shown: the store holds a Saltelli design, but fewer than two "
+        "of its {} row groups are complete without a failed trial ({} incomplete, {} with a "
+        "failed trial).",
+        a.groups, a.groups_incomplete, a.groups_failed);
+    return std::nullopt;
+  }
+  return a;
+}
+
 }  // namespace
 
-bool constraint_held(const Store& store, const std::string& constraint, std::size_t row) {
+bool ConstraintHeld(const Store& store, const std::string& constraint, std::size_t row) {
   if (store.status[row] != 0) return false;
   if (constraint == "all") {
     for (const char* c : kConstraintNames) {
-      if (!constraint_held(store, c, row)) return false;
+      if (!ConstraintHeld(store, c, row)) return false;
     }
     return true;
   }
@@ -269,7 +344,7 @@ bool constraint_held(const Store& store, const std::string& constraint, std::siz
   return margin->values[row] >= 0.0;  // false for NaN
 }
 
-bool percentile_supported(double percent, std::size_t count) {
+bool PercentileSupported(double percent, std::size_t count) {
   const double n = static_cast<double>(count);
   return n * percent / 100.0 >= 1.0 && n * (1.0 - percent / 100.0) >= 1.0;
 }
@@ -288,37 +363,37 @@ const ConstraintResult* Report::constraint(const std::string& name) const {
   return nullptr;
 }
 
-std::string rerun_command(const std::string& store_path, std::int64_t trial_index) {
+std::string RerunCommand(const std::string& store_path, std::int64_t trial_index) {
   return fmt::format("corridor rerun {} --trial {}", ShellQuote(store_path), trial_index);
 }
 
-ConstraintResult constraint_result(const Store& store, const std::string& constraint,
-                                   double confidence, double target_probability) {
+ConstraintResult EvaluateConstraint(const Store& store, const std::string& constraint,
+                                    double confidence, double target_probability) {
   ConstraintResult r;
   r.name = constraint;
   r.limit = store.limit(constraint);
   r.trials = store.trials();
   for (std::size_t i = 0; i < store.trials(); ++i) {
-    if (constraint_held(store, constraint, i)) ++r.held;
+    if (ConstraintHeld(store, constraint, i)) ++r.held;
   }
   const std::uint64_t not_held = r.trials - r.held;
   if (r.trials > 0) {
     r.probability = static_cast<double>(r.held) / static_cast<double>(r.trials);
-    r.interval = clopper_pearson(r.held, r.trials, confidence);
-    r.lower_one_sided = clopper_pearson_lower(r.held, r.trials, confidence);
+    r.interval = ClopperPearson(r.held, r.trials, confidence);
+    r.lower_one_sided = ClopperPearsonLower(r.held, r.trials, confidence);
   } else {
     r.probability = kNaN;
     r.interval = {0.0, 1.0};
     r.lower_one_sided = 0.0;
   }
   r.demonstrated = r.trials > 0 && r.lower_one_sided >= target_probability;
-  r.trials_needed_no_failures = demonstration_trials(target_probability, confidence, 0);
-  r.trials_needed = demonstration_trials(target_probability, confidence, not_held);
-  r.additional_trials = additional_trials(r.trials, not_held, target_probability, confidence);
+  r.trials_needed_no_failures = DemonstrationTrials(target_probability, confidence, 0);
+  r.trials_needed = DemonstrationTrials(target_probability, confidence, not_held);
+  r.additional_trials = AdditionalTrials(r.trials, not_held, target_probability, confidence);
   return r;
 }
 
-Report build_report(const Store& store, const ReportOptions& options) {
+Report BuildReport(const Store& store, const ReportOptions& options) {
   if (!(options.confidence > 0.0 && options.confidence < 1.0)) {
     throw InputError("command line", 0, "--confidence",
                      "expected a confidence strictly between 0 and 1 (for example 0.95)");
@@ -344,10 +419,10 @@ Report build_report(const Store& store, const ReportOptions& options) {
 
   for (const char* c : kConstraintNames) {
     report.constraints.push_back(
-        constraint_result(store, c, options.confidence, options.target_probability));
+        EvaluateConstraint(store, c, options.confidence, options.target_probability));
   }
   report.constraints.push_back(
-      constraint_result(store, "all", options.confidence, options.target_probability));
+      EvaluateConstraint(store, "all", options.confidence, options.target_probability));
 
   // Failures grouped by status and reason.
   std::map<std::pair<std::int64_t, std::string>, FailureGroup> groups;
@@ -382,7 +457,7 @@ Report build_report(const Store& store, const ReportOptions& options) {
     for (std::size_t k = 0; k < rows.size() && k < options.worst_trials; ++k) {
       const std::size_t i = rows[k];
       w.trials.push_back({store.trial_index[i], margin->values[i], store.status[i],
-                          rerun_command(store.path, store.trial_index[i])});
+                          RerunCommand(store.path, store.trial_index[i])});
     }
     report.worst.push_back(std::move(w));
   }
@@ -392,7 +467,7 @@ Report build_report(const Store& store, const ReportOptions& options) {
     const std::string name = std::string("margin_") + c;
     const NumericColumn* margin = store.find(name);
     for (const NumericColumn& input : store.inputs) {
-      report.correlations.push_back({name, input.name, spearman(margin->values, input.values)});
+      report.correlations.push_back({name, input.name, Spearman(margin->values, input.values)});
     }
   }
 
@@ -439,7 +514,7 @@ Report build_report(const Store& store, const ReportOptions& options) {
     for (std::size_t k = 0; k < rows.size() && k < options.worst_trials; ++k) {
       const std::size_t i = rows[k];
       report.worst_miss.trials.push_back({store.trial_index[i], miss->values[i], store.status[i],
-                                          rerun_command(store.path, store.trial_index[i])});
+                                          RerunCommand(store.path, store.trial_index[i])});
     }
   }
 
@@ -452,8 +527,8 @@ Report build_report(const Store& store, const ReportOptions& options) {
     if (miss != nullptr) outputs.push_back("miss_distance_m");
     for (const std::string& name : outputs) {
       const NumericColumn* y = store.find(name);
-      report.sensitivity.push_back({name, standardized_regression(y->values, x, false),
-                                    standardized_regression(y->values, x, true)});
+      report.sensitivity.push_back({name, StandardizedRegression(y->values, x, false),
+                                    StandardizedRegression(y->values, x, true)});
     }
     std::vector<std::string> outcomes(std::begin(kConstraintNames), std::end(kConstraintNames));
     outcomes.push_back("all");
@@ -463,14 +538,15 @@ Report build_report(const Store& store, const ReportOptions& options) {
       for (std::size_t i = 0; i < store.trials(); ++i) {
         held[i] = outcome == "miss" ? (store.status[i] == 0 &&
                                        miss->values[i] <= Attainability{}.miss_threshold_m)
-                                    : constraint_held(store, outcome, i);
+                                    : ConstraintHeld(store, outcome, i);
       }
       for (const NumericColumn& input : store.inputs) {
-        report.filtering.push_back(
-            {outcome, input.name, monte_carlo_filtering(input.values, held)});
+        report.filtering.push_back({outcome, input.name, MonteCarloFiltering(input.values, held)});
       }
     }
   }
+
+  report.sobol = AnalyseSaltelli(store, options.confidence, report.sobol_note);
 
   // Convergence of the probabilities and of key percentiles.
   {
@@ -484,8 +560,8 @@ Report build_report(const Store& store, const ReportOptions& options) {
       std::size_t held = 0;
       std::size_t row = 0;
       for (const std::size_t n : cv.trials) {
-        for (; row < n; ++row) held += constraint_held(store, name, row) ? 1u : 0u;
-        const Interval ci = clopper_pearson(held, n, options.confidence);
+        for (; row < n; ++row) held += ConstraintHeld(store, name, row) ? 1u : 0u;
+        const Interval ci = ClopperPearson(held, n, options.confidence);
         series.value.push_back(static_cast<double>(held) / static_cast<double>(n));
         series.lower.push_back(ci.lower);
         series.upper.push_back(ci.upper);
@@ -508,7 +584,7 @@ Report build_report(const Store& store, const ReportOptions& options) {
           if (!std::isnan(column->values[i])) prefix.push_back(column->values[i]);
         }
         series.value.push_back(
-            prefix.empty() ? kNaN : percentiles(prefix, std::vector<double>{percent}).front());
+            prefix.empty() ? kNaN : Percentiles(prefix, std::vector<double>{percent}).front());
       }
       cv.percentiles.push_back(std::move(series));
     }
@@ -517,7 +593,7 @@ Report build_report(const Store& store, const ReportOptions& options) {
   return report;
 }
 
-nlohmann::json report_json(const Report& report) {
+nlohmann::json ReportJson(const Report& report) {
   nlohmann::json j;
   j["trials"] = report.trials;
   j["failed"] = report.failed;
@@ -676,6 +752,38 @@ nlohmann::json report_json(const Report& report) {
   }
   j["sensitivity"] = sensitivity;
 
+  if (report.sobol) {
+    const SobolAnalysis& a = *report.sobol;
+    const auto indices = [&](const std::vector<SobolIndex>& v) {
+      nlohmann::json o = nlohmann::json::object();
+      for (std::size_t i = 0; i < a.inputs.size() && i < v.size(); ++i) {
+        o[a.inputs[i]] = {{"estimate", Number(v[i].estimate)},
+                          {"lower", Number(v[i].lower)},
+                          {"upper", Number(v[i].upper)}};
+      }
+      return o;
+    };
+    nlohmann::json outputs = nlohmann::json::object();
+    for (const SobolOutput& o : a.outputs) {
+      outputs[o.output] = {{"groups_used", o.groups_used},
+                           {"groups_non_finite", o.groups_non_finite},
+                           {"variance", Number(o.indices.variance)},
+                           {"first_order", indices(o.indices.first_order)},
+                           {"total", indices(o.indices.total)}};
+    }
+    j["sobol"] = {{"design", a.design},
+                  {"base_samples", a.base_samples},
+                  {"inputs", a.inputs},
+                  {"groups", a.groups},
+                  {"groups_incomplete", a.groups_incomplete},
+                  {"groups_failed", a.groups_failed},
+                  {"confidence", report.options.confidence},
+                  {"outputs", outputs}};
+  } else {
+    j["sobol"] = nullptr;
+    j["sobol_note"] = report.sobol_note;
+  }
+
   nlohmann::json filtering = nlohmann::json::object();
   for (const Filtering& f : report.filtering) {
     filtering[f.outcome][f.input] = {{"held", f.result.held},
@@ -735,7 +843,7 @@ std::string CsvText(const std::string& s) {
 
 }  // namespace
 
-void write_trials_csv(const Store& store, std::ostream& out) {
+void WriteTrialsCsv(const Store& store, std::ostream& out) {
   std::vector<const NumericColumn*> numeric;
   for (const NumericColumn& c : store.columns) {
     if (c.name != "trial_index" && c.name != "status") numeric.push_back(&c);

@@ -2,7 +2,7 @@
 // The numbers of `corridor report`: metric summaries, constraint-satisfaction
 // probabilities with Clopper-Pearson bounds, demonstration sample sizes,
 // failures by reason, the worst trials, rank correlations of margins with the
-// sampled inputs and the terminal footprint. report_json renders them in the
+// sampled inputs and the terminal footprint. ReportJson renders them in the
 // shape architecture.md ("Report numbers") gives, plus documented extras
 // (reports/README.md).
 //
@@ -25,6 +25,7 @@
 
 #include "reports/confidence.h"
 #include "reports/sensitivity.h"
+#include "reports/sobol_indices.h"
 #include "reports/statistics.h"
 #include "reports/store_reader.h"
 
@@ -64,10 +65,10 @@ struct ConstraintResult {
   // True when lower_one_sided >= target probability.
   bool demonstrated = false;
   // Trials needed to demonstrate the target with no failure at all
-  // (demonstration_trials(target, confidence, 0)).
+  // (DemonstrationTrials(target, confidence, 0)).
   std::uint64_t trials_needed_no_failures = 0;
   // Trials needed with the failures observed so far, if every further trial
-  // holds (demonstration_trials(target, confidence, trials - held)).
+  // holds (DemonstrationTrials(target, confidence, trials - held)).
   std::uint64_t trials_needed = 0;
   // trials_needed - trials, or 0 when demonstrated already.
   std::uint64_t additional_trials = 0;
@@ -189,6 +190,33 @@ struct Filtering {
   FilteringResult result;
 };
 
+// Variance-based (Sobol') indices of one output (a margin or
+// miss_distance_m) over the usable row groups of a Saltelli design.
+struct SobolOutput {
+  std::string output;
+  // Row groups used: complete, no failed trial, the output finite in all.
+  std::size_t groups_used = 0;
+  // Complete groups without a failed trial left out because the output was
+  // not finite in one of their trials.
+  std::size_t groups_non_finite = 0;
+  SobolIndices indices;  // inputs in SobolAnalysis::inputs order
+};
+
+// The Sobol' analysis of a store whose campaign drew a Saltelli design. A
+// row group (the d + 2 trials of one design row) is used only whole: a group
+// with a trial not stored (the campaign stopped early) or failed (status not
+// 0) is dropped, since the estimators pair every A_B^(i) trial with the A and
+// B trials of its row.
+struct SobolAnalysis {
+  std::string design;  // "saltelli"
+  std::int64_t base_samples = 0;
+  std::vector<std::string> inputs;  // design columns
+  std::size_t groups = 0;           // rows with at least one stored trial
+  std::size_t groups_incomplete = 0;
+  std::size_t groups_failed = 0;  // complete but with a failed trial
+  std::vector<SobolOutput> outputs;
+};
+
 // Estimates as the campaign grew: after the first n stored trials, for each
 // n in `trials`.
 struct Convergence {
@@ -216,7 +244,7 @@ struct DispersionRow {
 // statistics: n p / 100 >= 1 and n (1 - p / 100) >= 1. An unsupported
 // percentile (the 99.865th of 24 values) is the sample's extreme value, not
 // an estimate.
-bool percentile_supported(double percent, std::size_t count);
+bool PercentileSupported(double percent, std::size_t count);
 
 struct Report {
   ReportOptions options;
@@ -255,6 +283,10 @@ struct Report {
   // Outcomes in the order of Filtering::outcome's comment, inputs by name.
   std::vector<Filtering> filtering;
   Convergence convergence;
+  // Present when the store holds a Saltelli design with at least two usable
+  // row groups; otherwise sobol_note says why no index is shown.
+  std::optional<SobolAnalysis> sobol;
+  std::string sobol_note;
   // The campaign's dispersions as configured (empty when config_yaml has no
   // dispersions: block or it does not parse).
   std::vector<DispersionRow> dispersions;
@@ -265,32 +297,32 @@ struct Report {
 
 // Computes the report. Throws InputError (field --confidence) when the
 // confidence or target probability is not strictly between 0 and 1.
-Report build_report(const Store& store, const ReportOptions& options = {});
+Report BuildReport(const Store& store, const ReportOptions& options = {});
 
 // Whether `constraint` (heat_rate, dynamic_pressure, normal_load or all) held
 // in row `row` of the store, by the rule at the top of this file. Throws
 // ApiError for another name.
-bool constraint_held(const Store& store, const std::string& constraint, std::size_t row);
+bool ConstraintHeld(const Store& store, const std::string& constraint, std::size_t row);
 
 // The constraint result for one constraint of a store (heat_rate,
 // dynamic_pressure, normal_load or all) at the given confidence and target.
-ConstraintResult constraint_result(const Store& store, const std::string& constraint,
-                                   double confidence, double target_probability);
+ConstraintResult EvaluateConstraint(const Store& store, const std::string& constraint,
+                                    double confidence, double target_probability);
 
 // The report as JSON: the contract's keys (trials, failed, confidence,
 // metrics, constraints) and the extras documented in reports/README.md.
 // Non-finite numbers are written as null.
-nlohmann::json report_json(const Report& report);
+nlohmann::json ReportJson(const Report& report);
 
 // The trial table as CSV: a header row, then one row per trial with
 // trial_index, status, failure_reason, every other numeric /trials column by
 // name and every input as inputs/<name>. Numbers are written with 17
 // significant digits (they read back to the same double), NaN as "nan";
 // failure reasons are quoted when they need it (RFC 4180).
-void write_trials_csv(const Store& store, std::ostream& out);
+void WriteTrialsCsv(const Store& store, std::ostream& out);
 
 // "corridor rerun STORE --trial K", with the store path quoted for a POSIX
 // shell when it needs quoting.
-std::string rerun_command(const std::string& store_path, std::int64_t trial_index);
+std::string RerunCommand(const std::string& store_path, std::int64_t trial_index);
 
 }  // namespace corridor::reports

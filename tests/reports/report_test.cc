@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -38,8 +39,8 @@ class ReportFixture : public ::testing::Test {
     WriteFixtureStore(*path_);
     ReadOptions read;
     read.trajectories = true;
-    store_ = new Store(read_store(*path_, read));
-    report_ = new Report(build_report(*store_));
+    store_ = new Store(ReadStore(*path_, read));
+    report_ = new Report(BuildReport(*store_));
     ref_ = new ReferenceData("report_expected.csv");
   }
   static void TearDownTestSuite() {
@@ -128,8 +129,8 @@ TEST_F(ReportFixture, FailedTrialsCountAsNotHeldEvenWithPositiveMargins) {
   ASSERT_EQ(store_->trial_index[row], 205);
   ASSERT_EQ(store_->status[row], 2);
   ASSERT_GE(store_->find("margin_normal_load")->values[row], 0.0);
-  EXPECT_FALSE(constraint_held(*store_, "normal_load", row));
-  EXPECT_FALSE(constraint_held(*store_, "all", row));
+  EXPECT_FALSE(ConstraintHeld(*store_, "normal_load", row));
+  EXPECT_FALSE(ConstraintHeld(*store_, "all", row));
 }
 
 TEST_F(ReportFixture, FailuresAreGroupedByReason) {
@@ -278,12 +279,12 @@ TEST_F(ReportFixture, WorstTrialsByMissAreTheLargestMisses) {
 
 TEST(Report, PercentileSupportNeedsAnOrderStatisticOnEachSide) {
   // n (1 - p) >= 1: 741 values support the 99.865th percentile, 740 do not.
-  EXPECT_TRUE(percentile_supported(99.865, 741));
-  EXPECT_FALSE(percentile_supported(99.865, 740));
-  EXPECT_FALSE(percentile_supported(99.865, 24));
-  EXPECT_TRUE(percentile_supported(50.0, 2));
-  EXPECT_FALSE(percentile_supported(1.0, 99));
-  EXPECT_TRUE(percentile_supported(1.0, 100));
+  EXPECT_TRUE(PercentileSupported(99.865, 741));
+  EXPECT_FALSE(PercentileSupported(99.865, 740));
+  EXPECT_FALSE(PercentileSupported(99.865, 24));
+  EXPECT_TRUE(PercentileSupported(50.0, 2));
+  EXPECT_FALSE(PercentileSupported(1.0, 99));
+  EXPECT_TRUE(PercentileSupported(1.0, 100));
 }
 
 TEST(Report, DispersionsAreListedAsConfigured) {
@@ -296,7 +297,7 @@ TEST(Report, DispersionsAreListedAsConfigured) {
       "  initial_altitude_m: {distribution: uniform, min: -200, max: 200}\n"
       "  cl: {distribution: normal, mean: 0, sd: 1.67, unit: percent}\n"
       "  initial_speed_m_s: {distribution: truncated_normal, sd: 5, min: -10, max: 10}\n";
-  const Report r = build_report(store);
+  const Report r = BuildReport(store);
   ASSERT_EQ(r.dispersions.size(), 4u);
   EXPECT_EQ(r.dispersions[0].parameter, "sampling");
   EXPECT_EQ(r.dispersions[0].distribution, "latin_hypercube");
@@ -306,11 +307,11 @@ TEST(Report, DispersionsAreListedAsConfigured) {
   EXPECT_EQ(r.dispersions[2].parameters, "mean = 0; sd = 1.67");
   EXPECT_EQ(r.dispersions[2].unit, "percent");
   EXPECT_EQ(r.dispersions[3].unit, "m/s");
-  EXPECT_EQ(report_json(r)["dispersions"].size(), 4u);
+  EXPECT_EQ(ReportJson(r)["dispersions"].size(), 4u);
 }
 
 TEST_F(ReportFixture, JsonHasTheContractShape) {
-  const nlohmann::json j = report_json(*report_);
+  const nlohmann::json j = ReportJson(*report_);
   EXPECT_EQ(j["trials"], 400);
   EXPECT_EQ(j["failed"], 7);
   EXPECT_EQ(j["confidence"], 0.95);
@@ -341,7 +342,7 @@ TEST_F(ReportFixture, JsonHasTheContractShape) {
 
 TEST_F(ReportFixture, CsvRoundTripsEveryValue) {
   std::ostringstream out;
-  write_trials_csv(*store_, out);
+  WriteTrialsCsv(*store_, out);
   std::istringstream in(out.str());
   std::string header;
   std::getline(in, header);
@@ -371,9 +372,8 @@ TEST_F(ReportFixture, CsvRoundTripsEveryValue) {
 }
 
 TEST(Report, RerunCommandQuotesPathsForTheShell) {
-  EXPECT_EQ(rerun_command("runs/a.h5", 3), "corridor rerun runs/a.h5 --trial 3");
-  EXPECT_EQ(rerun_command("my runs/it's.h5", 42),
-            "corridor rerun 'my runs/it'\\''s.h5' --trial 42");
+  EXPECT_EQ(RerunCommand("runs/a.h5", 3), "corridor rerun runs/a.h5 --trial 3");
+  EXPECT_EQ(RerunCommand("my runs/it's.h5", 42), "corridor rerun 'my runs/it'\\''s.h5' --trial 42");
 }
 
 TEST(Report, RejectsBadConfidence) {
@@ -382,13 +382,13 @@ TEST(Report, RejectsBadConfidence) {
   tables_only.cycles = false;
   tables_only.trajectories = false;
   WriteFixtureStore(dir / "c.h5", tables_only);
-  const Store store = read_store(dir / "c.h5");
+  const Store store = ReadStore(dir / "c.h5");
   ReportOptions options;
   options.confidence = 1.0;
-  EXPECT_THROW(build_report(store, options), InputError);
+  EXPECT_THROW(BuildReport(store, options), InputError);
   options.confidence = 0.9;
   options.target_probability = 0.0;
-  EXPECT_THROW(build_report(store, options), InputError);
+  EXPECT_THROW(BuildReport(store, options), InputError);
 }
 
 }  // namespace
@@ -412,15 +412,15 @@ TEST(Report, EmptyStoreGivesAReportWithoutNumbers) {
     }
     f.Close();
   }
-  const Store store = read_store(dir / "empty.h5");
-  const Report r = build_report(store);
+  const Store store = ReadStore(dir / "empty.h5");
+  const Report r = BuildReport(store);
   EXPECT_EQ(r.trials, 0u);
   EXPECT_EQ(r.constraint("all")->held, 0u);
   EXPECT_TRUE(std::isnan(r.constraint("all")->probability));
   EXPECT_FALSE(r.constraint("all")->demonstrated);
   EXPECT_EQ(r.constraint("all")->additional_trials, r.constraint("all")->trials_needed);
   EXPECT_FALSE(r.footprint.has_value());
-  const nlohmann::json j = report_json(r);
+  const nlohmann::json j = ReportJson(r);
   EXPECT_TRUE(j["constraints"]["all"]["probability"].is_null());
   EXPECT_EQ(j["metrics"]["margin_heat_rate"]["count"], 0);
 }
@@ -457,7 +457,7 @@ TEST(Report, AttainabilityCountsTrialsOutOfReach) {
                            std::vector<double>{300e3, 250e3, -200e3, 50e3, std::nan(""), -1e3});
     f.Close();
   }
-  const Report r = build_report(read_store(dir / "reach.h5"));
+  const Report r = BuildReport(ReadStore(dir / "reach.h5"));
   ASSERT_TRUE(r.attainability.has_value());
   const Attainability& a = *r.attainability;
   EXPECT_EQ(a.trials, 4u);  // trial 4 has no range value, trial 5 failed
@@ -467,7 +467,7 @@ TEST(Report, AttainabilityCountsTrialsOutOfReach) {
   EXPECT_EQ(a.heat_rate_not_held_out_of_reach, 1u);
   EXPECT_EQ(a.missed, 2u);  // trials 2 and 3
   EXPECT_EQ(a.missed_out_of_reach, 1u);
-  const nlohmann::json j = report_json(r);
+  const nlohmann::json j = ReportJson(r);
   EXPECT_EQ(j["attainability"]["missed_out_of_reach"], 1);
 
   ScratchDir old;
@@ -475,9 +475,151 @@ TEST(Report, AttainabilityCountsTrialsOutOfReach) {
   tables_only.cycles = false;
   tables_only.trajectories = false;
   WriteFixtureStore(old / "c.h5", tables_only);
-  const Report without = build_report(read_store(old / "c.h5"));
+  const Report without = BuildReport(ReadStore(old / "c.h5"));
   EXPECT_FALSE(without.attainability.has_value());
-  EXPECT_TRUE(report_json(without)["attainability"].is_null());
+  EXPECT_TRUE(ReportJson(without)["attainability"].is_null());
+}
+
+}  // namespace
+}  // namespace corridor::reports
+
+namespace corridor::reports {
+namespace {
+
+// A store of a Saltelli design written by hand: two inputs x1, x2 uniform on
+// (0, 1), margin_heat_rate = x1 + 2 x2 (S_i = S_Ti = 1/5 and 4/5 in closed
+// form), margin_dynamic_pressure = x1 (1 and 0, the latter exactly) and
+// margin_normal_load constant (no index). Row 3 has a failed trial and row
+// 7 lacks a trial: both groups are dropped whole.
+TEST(Report, SobolIndicesOfASaltelliStore) {
+  constexpr std::size_t kRows = 2000;
+  constexpr std::size_t kGroup = 4;  // A, B, A_B^(1), A_B^(2)
+  std::mt19937_64 engine(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<std::int64_t> index, matrix, row;
+  std::vector<std::int32_t> status;
+  std::vector<double> x1, x2, heat, q, load;
+  for (std::size_t j = 0; j < kRows; ++j) {
+    const double a[2] = {u(engine), u(engine)};
+    const double b[2] = {u(engine), u(engine)};
+    for (std::size_t m = 0; m < kGroup; ++m) {
+      if (j == 7 && m == 3) continue;
+      const double v1 = (m == 1 || m == 2) ? b[0] : a[0];
+      const double v2 = (m == 1 || m == 3) ? b[1] : a[1];
+      index.push_back(static_cast<std::int64_t>(j * kGroup + m));
+      matrix.push_back(static_cast<std::int64_t>(m));
+      row.push_back(static_cast<std::int64_t>(j));
+      status.push_back(j == 3 && m == 1 ? 1 : 0);
+      x1.push_back(v1);
+      x2.push_back(v2);
+      heat.push_back(v1 + 2.0 * v2);
+      q.push_back(v1);
+      load.push_back(0.25);
+    }
+  }
+  ScratchDir dir;
+  {
+    h5::File f = h5::File::Create(dir / "saltelli.h5");
+    testing::WriteMinimalStoreAttributes(f, static_cast<std::int64_t>(kRows * kGroup));
+    f.SetAttribute("sampling_design", "saltelli");
+    f.SetAttribute("design_base_samples", static_cast<std::int64_t>(kRows));
+    f.SetAttribute("design_inputs", "x1,x2");
+    f.WriteDataset<std::int64_t>("/trials/trial_index", index);
+    f.WriteDataset<std::int32_t>("/trials/status", status);
+    std::vector<std::string> reasons(index.size());
+    for (std::size_t i = 0; i < status.size(); ++i) reasons[i] = status[i] ? "integrator" : "";
+    f.WriteDataset<std::string>("/trials/failure_reason", reasons);
+    f.WriteDataset<double>("/trials/margin_heat_rate", heat);
+    f.WriteDataset<double>("/trials/margin_dynamic_pressure", q);
+    f.WriteDataset<double>("/trials/margin_normal_load", load);
+    f.WriteDataset<double>("/trials/inputs/x1", x1);
+    f.WriteDataset<double>("/trials/inputs/x2", x2);
+    f.WriteDataset<std::int64_t>("/trials/design/matrix", matrix);
+    f.WriteDataset<std::int64_t>("/trials/design/row", row);
+    f.Close();
+  }
+  const Store store = ReadStore(dir / "saltelli.h5");
+  ASSERT_EQ(store.sampling_design, "saltelli");
+  ASSERT_EQ(store.design_inputs, (std::vector<std::string>{"x1", "x2"}));
+  const Report r = BuildReport(store);
+  ASSERT_TRUE(r.sobol.has_value()) << r.sobol_note;
+  const SobolAnalysis& a = *r.sobol;
+  EXPECT_EQ(a.groups, kRows);
+  EXPECT_EQ(a.groups_incomplete, 1u);
+  EXPECT_EQ(a.groups_failed, 1u);
+  ASSERT_EQ(a.outputs.size(), 3u);  // the three margins (no miss distance column)
+  const SobolOutput& h = a.outputs[0];
+  ASSERT_EQ(h.output, "margin_heat_rate");
+  EXPECT_EQ(h.groups_used, kRows - 2);
+  EXPECT_NEAR(h.indices.first_order[0].estimate, 0.2, 0.08);
+  EXPECT_NEAR(h.indices.first_order[1].estimate, 0.8, 0.08);
+  EXPECT_NEAR(h.indices.total[0].estimate, 0.2, 0.03);
+  EXPECT_NEAR(h.indices.total[1].estimate, 0.8, 0.03);
+  // The same numbers as the estimator on the rows assembled by hand.
+  SaltelliOutputs direct;
+  direct.ab.assign(2, {});
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    if (row[i] == 3 || row[i] == 7) continue;
+    (matrix[i] == 0   ? direct.a
+     : matrix[i] == 1 ? direct.b
+                      : direct.ab[static_cast<std::size_t>(matrix[i] - 2)])
+        .push_back(heat[i]);
+  }
+  const SobolIndices expected = EstimateSobolIndices(direct);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(h.indices.first_order[i].estimate, expected.first_order[i].estimate);
+    EXPECT_EQ(h.indices.total[i].lower, expected.total[i].lower);
+    EXPECT_EQ(h.indices.total[i].upper, expected.total[i].upper);
+  }
+  const SobolOutput& dq = a.outputs[1];
+  EXPECT_NEAR(dq.indices.first_order[0].estimate, 1.0, 0.08);
+  EXPECT_EQ(dq.indices.total[1].estimate, 0.0);
+  EXPECT_EQ(dq.indices.first_order[1].estimate, 0.0);
+  EXPECT_TRUE(std::isnan(a.outputs[2].indices.total[0].estimate));  // constant output
+  const nlohmann::json j = ReportJson(r);
+  EXPECT_EQ(j["sobol"]["groups_failed"], 1);
+  EXPECT_EQ(j["sobol"]["outputs"]["margin_heat_rate"]["groups_used"], kRows - 2);
+  EXPECT_DOUBLE_EQ(
+      j["sobol"]["outputs"]["margin_heat_rate"]["total"]["x2"]["estimate"].get<double>(),
+      h.indices.total[1].estimate);
+}
+
+TEST(Report, PlainMonteCarloStoreSaysWhyNoSobolIndices) {
+  ScratchDir dir;
+  const std::string path = dir / "plain.h5";
+  testing::WriteFixtureStore(path);
+  const Report r = BuildReport(ReadStore(path));
+  EXPECT_FALSE(r.sobol.has_value());
+  EXPECT_NE(r.sobol_note.find("plain Monte Carlo"), std::string::npos) << r.sobol_note;
+  const nlohmann::json j = ReportJson(r);
+  EXPECT_TRUE(j["sobol"].is_null());
+  EXPECT_EQ(j["sobol_note"], r.sobol_note);
+}
+
+TEST(Report, SaltelliStoreWithoutItsDesignColumnsIsBadInput) {
+  ScratchDir dir;
+  {
+    h5::File f = h5::File::Create(dir / "bad.h5");
+    testing::WriteMinimalStoreAttributes(f, 4);
+    f.SetAttribute("sampling_design", "saltelli");
+    f.SetAttribute("design_base_samples", std::int64_t{1});
+    f.SetAttribute("design_inputs", "x1,x2");
+    f.WriteDataset<std::int64_t>("/trials/trial_index", std::vector<std::int64_t>{0});
+    f.WriteDataset<std::int32_t>("/trials/status", std::vector<std::int32_t>{0});
+    f.WriteDataset<std::string>("/trials/failure_reason", std::vector<std::string>{""});
+    for (const char* m : {"margin_heat_rate", "margin_dynamic_pressure", "margin_normal_load"}) {
+      f.WriteDataset<double>(std::string("/trials/") + m, std::vector<double>{0.1});
+    }
+    f.WriteDataset<double>("/trials/inputs/x1", std::vector<double>{0.5});
+    f.Close();
+  }
+  try {
+    ReadStore(dir / "bad.h5");
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    // x2 is not an input column of the store.
+    EXPECT_NE(std::string(e.what()).find("design_inputs"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
