@@ -69,7 +69,8 @@ if(CORRIDOR_WITH_MPI)
   target_compile_definitions(corridor_montecarlo PRIVATE CORRIDOR_WITH_MPI=1)
 endif()
 corridor_add_library(corridor_reports reports
-  PUBLIC_DEPS corridor_common corridor_h5 Corridor::BoostMath nlohmann_json::nlohmann_json)
+  PUBLIC_DEPS corridor_common corridor_h5 corridor_io Corridor::BoostMath
+  nlohmann_json::nlohmann_json)
 
 # ---------------------------------------------------------------------------
 # The single executable.

@@ -62,7 +62,10 @@ std::vector<reports::CorridorBoundary> Boundaries(const reports::Store& store) {
   try {
     const ConfigNode root =
         ConfigNode::LoadString(store.mission_yaml, store.path + ":/@mission_yaml");
-    const mission::Mission m = mission::ParseMission(root, store.mission_yaml);
+    const mission::Mission m =
+        store.mission_files.empty()
+            ? mission::ParseMission(root, store.mission_yaml)
+            : mission::ParseMission(root, store.mission_yaml, &store.mission_files);
     const models::EntryModel model(m.model);
     const models::Scaling& scaling = model.scaling();
     double v_max = m.entry.speed_m_s;

@@ -287,6 +287,9 @@ std::vector<std::string> CampaignDifferences(const Store& baseline, const Store&
     const bool same = (b && c) ? SameYaml(b, c) : baseline.mission_yaml == candidate.mission_yaml;
     if (!same) out.push_back("mission differs (the stores' mission_yaml)");
   }
+  if (baseline.mission_files != candidate.mission_files) {
+    out.push_back("the mission's data files differ (the stores' /mission_files)");
+  }
   const YAML::Node bd = Block(bc, "dispersions");
   const YAML::Node cd = Block(cc, "dispersions");
   if ((bd || cd) && !(bd && cd && SameYaml(bd, cd))) {

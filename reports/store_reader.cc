@@ -8,6 +8,7 @@
 
 #include "core/common/error.h"
 #include "core/h5/h5.h"
+#include "core/io/mission_files.h"
 
 namespace corridor::reports {
 namespace {
@@ -368,6 +369,7 @@ Store ReadStoreUnguarded(const std::string& path, const ReadOptions& options) {
     store.trials_planned = ReadIntAttribute(file, "trials_planned", path);
     store.config_yaml = ReadStringAttribute(file, "config_yaml", path, true);
     store.mission_yaml = ReadStringAttribute(file, "mission_yaml", path, false);
+    store.mission_files = io::ReadMissionFiles(file);
     store.guidance = ReadStringAttribute(file, "guidance", path, false);
     if (file.HasAttribute("complete")) {
       try {

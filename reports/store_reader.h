@@ -16,6 +16,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -80,6 +81,9 @@ struct Store {
   std::int64_t trials_planned = 0;
   std::string config_yaml;
   std::string mission_yaml;
+  // Copies of the CSV tables the mission names (/mission_files; empty for a
+  // mission without tables or a store written before the group existed).
+  std::map<std::string, std::string> mission_files;
   std::string guidance;
   std::optional<bool> complete;
   // The sequential stopping rule's verdict (`holds`, `fails`, `undecided`)

@@ -262,7 +262,7 @@ void ReadYaml(const std::string& kind, const std::string& text, const std::strin
   } else if (kind == "campaign") {
     corridor::montecarlo::ParseCampaign(text, "fuzz.yaml", base_dir, mission_text);
   } else if (kind == "criteria") {
-    corridor::reports::parse_criteria(text, "fuzz.yaml");
+    corridor::reports::ParseCriteria(text, "fuzz.yaml");
   } else {
     const corridor::ConfigNode root = corridor::ConfigNode::LoadString(text, "fuzz.yaml");
     corridor::dispersions::ParseDispersionSet(root.Child("dispersions"));
@@ -278,7 +278,7 @@ void ReadCbf(const std::string& text) {
 void ReadStore(const std::string& path) {
   corridor::reports::ReadOptions o;
   o.trajectories = true;
-  corridor::reports::read_store(path, o);
+  corridor::reports::ReadStore(path, o);
 }
 
 // The store readers of `corridor rerun` (and of a resume's ReadStoreInfo).

@@ -239,6 +239,49 @@ TEST_F(Commands, IndependentH5pyComputationAgrees) {
   EXPECT_NE(r.out.find("verify_report: agree"), std::string::npos) << r.out;
 }
 
+// A store of a vehicle from tables carries copies of its CSV files, so the
+// report draws the corridor boundaries (which need the vehicle's aero) after
+// the tables are gone; without the copies it says it cannot.
+TEST_F(Commands, ATableVehicleStoreReportsItsCorridorBoundariesWithoutItsTables) {
+  const ScratchDir dir;
+  const std::string src = std::string(CORRIDOR_SOURCE_DIR) + "/configs/";
+  fs::create_directories(fs::path(dir / "missions"));
+  fs::create_directories(fs::path(dir / "vehicles/rlv"));
+  for (const char* f : {"alpha.csv", "cl.csv", "cd.csv"}) {
+    fs::copy_file(src + "vehicles/rlv/" + f, dir / (std::string("vehicles/rlv/") + f));
+  }
+  fs::copy_file(src + "missions/rlv-entry-tables.yaml", dir / "missions/m.yaml");
+  std::ofstream(dir / "t.yaml") << "mission: missions/m.yaml\n"
+                                << "guidance: {mode: open-loop, bank_deg: 40}\n"
+                                << "trials: 2\nseed: 1\n"
+                                << "dispersions:\n"
+                                << "  density: {distribution: uniform, min: -5, max: 5, unit: "
+                                   "percent}\n"
+                                << "retention: all\n";
+  ASSERT_EQ(RunCommand(Corridor("run " + Quote(dir / "t.yaml") + " --out " + Quote(dir / "t.h5") +
+                                " --threads 1 --quiet"))
+                .exit_code,
+            0);
+  EXPECT_EQ(ReadStore(dir / "t.h5").mission_files.size(), 3u);
+  fs::remove_all(fs::path(dir / "vehicles"));
+  const std::string report = Quote(CORRIDOR_BINARY) + " report " + Quote(dir / "t.h5") + " --out " +
+                             Quote(dir / "rep") + " 2>&1";
+  const auto with = RunCommand(report);
+  EXPECT_EQ(with.exit_code, 0) << with.out;
+  EXPECT_EQ(with.out.find("corridor boundaries not drawn"), std::string::npos) << with.out;
+  if (RunCommand("/usr/bin/python3 -c 'import h5py' >/dev/null 2>&1").exit_code != 0) {
+    GTEST_SKIP() << "/usr/bin/python3 with h5py is not available";
+  }
+  ASSERT_EQ(RunCommand("/usr/bin/python3 -c \"import h5py; f = h5py.File('" + dir / "t.h5" +
+                       "', 'a'); del f['mission_files']\"")
+                .exit_code,
+            0);
+  fs::remove_all(fs::path(dir / "rep"));
+  const auto without = RunCommand(report);
+  EXPECT_EQ(without.exit_code, 0) << without.out;
+  EXPECT_NE(without.out.find("corridor boundaries not drawn"), std::string::npos) << without.out;
+}
+
 TEST_F(Commands, HtmlRendersInHeadlessChromiumWithItsPlots) {
   std::string browser;
   for (const char* name : {"chromium", "chromium-browser"}) {

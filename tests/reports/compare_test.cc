@@ -176,6 +176,14 @@ TEST(Compare, CampaignDifferencesNameGuidanceMissionAndDispersions) {
   EXPECT_NE(d[0].find("guidance differs: baseline offline, candidate online"), std::string::npos);
   EXPECT_NE(d[1].find("mission differs"), std::string::npos);
   EXPECT_NE(d[2].find("dispersions differ"), std::string::npos);
+  // Same mission text, another CSV table behind it.
+  Store e = a, f = a;
+  e.mission_files = {{"cl.csv", "mach\\alpha_deg, 0, 30\n0, 0.1, 0.9\n"}};
+  f.mission_files = {{"cl.csv", "mach\\alpha_deg, 0, 30\n0, 0.1, 1.0\n"}};
+  EXPECT_TRUE(CampaignDifferences(e, e).empty());
+  const std::vector<std::string> g = CampaignDifferences(e, f);
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_NE(g[0].find("data files differ"), std::string::npos);
 }
 
 }  // namespace
