@@ -1062,14 +1062,7 @@ struct ScpOptimizer::State {
       const bool infeasible = sol.status == socp::Status::kPrimalInfeasible ||
                               sol.status == socp::Status::kPrimalInfeasibleInaccurate;
       if (!infeasible || !settings.infeasibility_retries) break;
-      if (widening < 16.0 && reach_scale == 1.0) {
-        widening *= 2.0;
-      } else if (reach_scale > 1.0 / 16.0) {
-        widening = 1.0;
-        reach_scale *= 0.5;
-      } else {
-        break;
-      }
+      if (!detail::NextInfeasibilityRetry(widening, reach_scale)) break;
     }
     rec.solver_status = socp::ToString(sol.status);
     rec.trust_radius_scale = radius_scale * widening;

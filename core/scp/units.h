@@ -1,6 +1,7 @@
 #pragma once
-// Private to core/scp: the unit conversions and constants that the fixed-time
-// optimizer (scp.cc) and the free-final-time optimizer (free_time.cc) share.
+// Private to core/scp: the unit conversions, constants and the infeasibility
+// retry schedule that the fixed-time optimizer (scp.cc) and the
+// free-final-time optimizer (free_time.cc) share.
 
 #include "core/models/entry_dynamics.h"
 #include "core/models/planet.h"
@@ -31,6 +32,23 @@ inline StateVectorSi ToSiPerState(const models::Vector7& v, const models::Scalin
   return {v[0] * s.length_m(),     v[1] * models::kRadToDeg, v[2] * models::kRadToDeg,
           v[3] * s.speed_m_s(),    v[4] * models::kRadToDeg, v[5] * models::kRadToDeg,
           v[6] * models::kRadToDeg};
+}
+
+// The schedule of an infeasible subproblem's retries: the trust region is
+// widened (doubled, up to 16 times its size), then reset while the terminal
+// conditions' reach is halved (down to 1/16). Advances `widening` and
+// `reach_scale` (both start at 1) to the next retry and returns true, or
+// returns false when the schedule is exhausted.
+inline bool NextInfeasibilityRetry(double& widening, double& reach_scale) {
+  if (widening < 16.0 && reach_scale == 1.0) {
+    widening *= 2.0;
+  } else if (reach_scale > 1.0 / 16.0) {
+    widening = 1.0;
+    reach_scale *= 0.5;
+  } else {
+    return false;
+  }
+  return true;
 }
 
 }  // namespace corridor::scp::detail
