@@ -136,7 +136,11 @@ std::uint64_t FileSize(const std::string& path) {
 TEST(MpiRanks, AStoppedRunResumesOnThreeRanksToTheUninterruptedStore) {
   if (!HaveMpi()) GTEST_SKIP() << "no MPI in this build or no mpirun";
   ScratchDir dir("mpi-stop");
-  constexpr int kTrials = 400;
+  // Three ranks of one thread fly rounds of 3 x WindowOf (64) = 192 trials
+  // and look for a stop between rounds: 1200 trials give seven rounds, so a
+  // stop sent once the first round is committed lands rounds before the end
+  // even when this process is scheduled late on a loaded machine.
+  constexpr int kTrials = 1200;
   const std::string campaign = WriteCampaign(dir, "c.yaml", CampaignText(kTrials, "{every: 40}"));
   RunSingle(campaign, dir / "single.h5");
   const std::string store = dir / "ranks.h5";
