@@ -129,8 +129,16 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   scp::DiscretizationOptions options;
   options.kind = settings.discretization;
   options.linearize_rotation = true;
-  scp::AddDynamics(b, v, scp::Discretize(model, lin.x, lin.u, dt, options), options.kind, dt,
-                   about);
+  const std::vector<scp::IntervalDynamics> dynamics =
+      scp::Discretize(model, lin.x, lin.u, dt, options);
+  std::vector<models::PathValues> path(static_cast<std::size_t>(nodes));
+  for (std::size_t k = 0; k < path.size(); ++k) path[k] = model.Path(lin.x[k]);
+  if (!x_now.allFinite() || !scp::LinearizationFinite(dynamics, path)) {
+    TrackingResult failed;  // no QCQP to solve: a failed cycle, not an API error
+    failed.status = socp::Status::kNumericalError;
+    return failed;
+  }
+  scp::AddDynamics(b, v, dynamics, options.kind, dt, about);
   // Orthant rows.
   const double lim[3] = {limits.heat_rate_W_m2 * (1.0 - settings.path_margin.heat_rate),
                          limits.dynamic_pressure_Pa * (1.0 - settings.path_margin.dynamic_pressure),
@@ -142,7 +150,7 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   for (int i = 0; i < nodes; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const int sigma = v.state(i, models::kSigma);
-    scp::AddPathLimits(b, v, i, model.Path(lin.x[k]), lin.x[k], lim, slack + i, about);
+    scp::AddPathLimits(b, v, i, path[k], lin.x[k], lim, slack + i, about);
     le({{slack + i, -1.0}}, 0.0);
     le({{sigma, 1.0}}, bank_error_max - off[k][models::kSigma]);
     le({{sigma, -1.0}}, bank_error_max + off[k][models::kSigma]);

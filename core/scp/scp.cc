@@ -90,8 +90,23 @@ class Transcription {
   // Whether the last Build() imposed the exact terminal conditions.
   bool terminal_exact() const { return terminal_exact_; }
 
-  // The subproblem linearized about `ref`, with trust region `delta`
-  // (dimensionless, per state) for the basic and trust-region algorithms.
+  // Linearizes about `ref`: its interval models and the path values and
+  // gradients at its nodes, kept for Build() and the merit functions. Returns
+  // false when any of them is not finite; Build() must then not be called.
+  bool Linearize(const Iterate& ref) {
+    const models::EnvironmentDispersion nominal;
+    dynamics_ = Discretize(model_, ref.x, ref.u, dt_, discretization_);
+    path_.resize(static_cast<std::size_t>(nodes_));
+    path_point_ = ref.x;
+    for (int i = 0; i < nodes_; ++i)
+      path_[static_cast<std::size_t>(i)] = model_.Path(ref.x[static_cast<std::size_t>(i)], nominal);
+    return LinearizationFinite(dynamics_, path_);
+  }
+
+  // The subproblem about `ref`, which must be the argument of the last
+  // Linearize() (and that call must have returned true), with trust region
+  // `delta` (dimensionless, per state) for the basic and trust-region
+  // algorithms.
   //
   // Variables, in this order: the node variables (NodeVariables), the
   // algorithm's extras (line search: s_i and t_s; trust region: nu_i, eta_i
@@ -99,7 +114,6 @@ class Transcription {
   // (basic algorithm with a proximal weight) and, in elastic mode, e_t (5
   // terminal elastics) and the path elastics.
   socp::Problem Build(const Iterate& ref, const Vector7& delta) {
-    const models::EnvironmentDispersion nominal;
     socp::ProblemBuilder b;
     vars_.emplace(b, nodes_);
     const NodeVariables& v = *vars_;
@@ -145,13 +159,8 @@ class Transcription {
     }
     // The dynamics (5.49 or the exact discretization), relaxed by the
     // virtual controls (5.78) for the trust-region algorithm.
-    dynamics_ = Discretize(model_, ref.x, ref.u, dt_, discretization_);
     AddDynamics(b, v, dynamics_, discretization_.kind, dt_, {},
                 trust_region ? &*virtual_ : nullptr);
-    path_.resize(static_cast<std::size_t>(nodes_));
-    path_point_ = ref.x;
-    for (int i = 0; i < nodes_; ++i)
-      path_[static_cast<std::size_t>(i)] = model_.Path(ref.x[static_cast<std::size_t>(i)], nominal);
     // Orthant rows: sum(terms) <= rhs.
     auto le = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
       socp::AffineExpression e(-rhs);
@@ -1036,6 +1045,14 @@ struct ScpOptimizer::State {
   socp::Result SolveSubproblem(IterationRecord& rec) {
     tr.set_proximal_weight(proximal_weight);
     socp::Result sol;
+    if (!tr.Linearize(ref)) {
+      // Not a subproblem the solver can be given: the iteration fails with
+      // this status, as an infeasible one does.
+      sol.status = socp::Status::kNumericalError;
+      rec.solver_status = kNonFiniteLinearization;
+      rec.trust_radius_scale = radius_scale;
+      return sol;
+    }
     double widening = 1.0;
     double reach_scale = 1.0;
     for (int attempt = 0;; ++attempt) {

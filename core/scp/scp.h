@@ -324,11 +324,16 @@ struct IterationRecord {
   double trust_radius_scale = 1.0;
   StateVectorSi max_change{};  // largest change of each state vs. the previous iterate
   bool accepted = true;
+  // The subproblem's socp::ToString(status), or kNonFiniteLinearization when
+  // the linearization about the iterate was not finite and no subproblem was
+  // solved (the iteration then fails as an infeasible subproblem does).
   std::string solver_status;
   int solver_iterations = 0;
   double solver_time_s = 0.0;
   double defect_norm = 0.0;  // max |h_i| of the nonlinear dynamics defects
 };
+
+inline constexpr const char* kNonFiniteLinearization = "non_finite_linearization";
 
 // kLineSearchFailure: no tested step length decreased the merit enough
 // (GoldsteinLineSearch); the result is the last accepted iterate.

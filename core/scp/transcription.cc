@@ -137,6 +137,22 @@ std::vector<IntervalDynamics> Discretize(const models::EntryModel& model,
   return d;
 }
 
+bool LinearizationFinite(const std::vector<IntervalDynamics>& dynamics,
+                         const std::vector<models::PathValues>& path) {
+  for (const IntervalDynamics& d : dynamics) {
+    if (!d.to.allFinite() || !d.from.allFinite() || !d.rate_from.allFinite() ||
+        !d.rate_to.allFinite() || !d.affine.allFinite() || !d.duration.allFinite())
+      return false;
+  }
+  for (const models::PathValues& p : path) {
+    if (!std::isfinite(p.heat_rate_W_m2) || !std::isfinite(p.dynamic_pressure_Pa) ||
+        !std::isfinite(p.normal_load_g) || !p.heat_rate_gradient.allFinite() ||
+        !p.dynamic_pressure_gradient.allFinite() || !p.normal_load_gradient.allFinite())
+      return false;
+  }
+  return true;
+}
+
 std::vector<Vector7> Defects(const models::EntryModel& model, const std::vector<Vector7>& x,
                              const std::vector<double>& u, double dt,
                              const DiscretizationOptions& options) {

@@ -109,6 +109,15 @@ std::vector<IntervalDynamics> Discretize(const models::EntryModel& model,
                                          const std::vector<double>& u, double dt,
                                          const DiscretizationOptions& options);
 
+// Whether every interval model and every path value and gradient is finite.
+// A linearization about an iterate that has left the models' domain (an
+// altitude where the density overflows, a speed of zero) is not, and a
+// subproblem built from it would carry non-finite data: callers test this
+// first and treat a false as a failed subproblem (a numerical outcome, not
+// an API error).
+bool LinearizationFinite(const std::vector<IntervalDynamics>& dynamics,
+                         const std::vector<models::PathValues>& path);
+
 // The nonlinear defects d_i (i < N) of a node trajectory: for the exact
 // discretization F(x_i, u_i) - x_{i+1}; for the trapezoid
 // x_i + dt/2 (f_i + f_{i+1}) - x_{i+1} (f_i including e7 u_i).

@@ -92,8 +92,15 @@ TEST_F(ExitCodes, Optimize) {
   const RunResult unverified = RunCorridor({"optimize", few_steps});
   EXPECT_EQ(unverified.exit_code, 3) << unverified;
   EXPECT_NE(unverified.err.find("flight check failed"), std::string::npos) << unverified;
-  // 3 from a subproblem the solver cannot solve is not walked: no quick input
-  // found triggers it (a heat-rate limit of 1e4 W/m^2 still exits 0).
+  // 3: a subproblem the solver cannot solve. The printed method (seed mode:
+  // the constant-control guess, no terminal continuation, no infeasibility
+  // retries) meets an infeasible first subproblem on this mission.
+  const std::string seed = dir_->File("optimize-seed.yaml");
+  WriteText(seed, ReplaceLine(ReadText(small), "  max_iterations: 30",
+                              "  max_iterations: 30\n  method: seed"));
+  const RunResult failed = RunCorridor({"optimize", seed});
+  EXPECT_EQ(failed.exit_code, 3) << failed;
+  EXPECT_NE(failed.out.find("solver_failure"), std::string::npos) << failed;
 }
 
 TEST_F(ExitCodes, Socp) {

@@ -254,6 +254,19 @@ TEST_F(TrackingProblem, PathMarginTightensTheLinearizedLimits) {
   EXPECT_LE(linearized_q_peak(b.plan), 0.95 * q_max * (1.0 + 1e-6));
 }
 
+// A linearization trajectory that has left the models' domain (zero speed at
+// one node) gives no QCQP to solve: the result is a failed, unusable solve
+// (the cycle falls back), not an exception that would end the trial.
+TEST_F(TrackingProblem, ANonFiniteLinearizationIsAFailedSolveNotAnError) {
+  scp::NodeTrajectory about = *grid_;
+  about.x[10][models::kV] = 0.0;
+  const TrackingResult r =
+      SolveTracking(*model_, *grid_, Perturbed(), mission_->limits, Exact(), &about);
+  EXPECT_FALSE(r.usable);
+  EXPECT_EQ(r.status, socp::Status::kNumericalError);
+  EXPECT_EQ(r.iterations, 0);
+}
+
 TEST_F(TrackingProblem, RejectsALinearizationOffTheGrid) {
   scp::NodeTrajectory shorter = *grid_;
   shorter.time_s.pop_back();

@@ -658,6 +658,28 @@ TEST(Scp, SeedModeEndsAtAnInfeasibleFirstSubproblemWithAClearStatus) {
   EXPECT_NE(r.message.find("subproblem 1"), std::string::npos) << r.message;
 }
 
+// A guess that has left the models' domain (zero speed at one node: the
+// flight-path and heading rates divide by the speed) has a non-finite
+// linearization. The iteration ends with its own status and no subproblem is
+// given to the solver, instead of an exception from the problem builder: an
+// online guidance cycle then falls back to its last reference.
+TEST(Scp, ANonFiniteLinearizationEndsTheRunWithAStatus) {
+  Fixture f;
+  ScpSettings s;
+  s.intervals = 40;
+  NodeTrajectory guess = InitialGuess(f.model, f.problem, s);
+  guess.x[20][models::kV] = 0.0;
+  ScpOptimizer optimizer(f.model, f.problem, s);
+  optimizer.Start(&guess);
+  EXPECT_FALSE(optimizer.Step());
+  const ScpResult r = optimizer.Result();
+  EXPECT_EQ(r.status, ScpStatus::kSolverFailure);
+  EXPECT_EQ(r.socp_solves, 0);
+  ASSERT_EQ(r.history.size(), 1u);
+  EXPECT_EQ(r.history[0].solver_status, kNonFiniteLinearization);
+  EXPECT_NE(r.message.find(kNonFiniteLinearization), std::string::npos) << r.message;
+}
+
 // FlyOnGrid's node i is the plant's state at the node's time, checked against
 // the plant flown separately to that time (the same options as FlyOnGrid:
 // tolerance 1e-8, the rate-limited actuator, no altitude floor). A sample
