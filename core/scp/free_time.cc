@@ -76,6 +76,9 @@ struct Subproblem {
   std::optional<NodeVariables> nodes;
   int duration = -1;
   bool terminal_exact = true;
+  // False when the linearization about `ref` is not finite; nothing else is
+  // then built (see LinearizationFinite).
+  bool finite = true;
 };
 
 struct Context {
@@ -95,8 +98,17 @@ Subproblem Build(const Context& c, const FreeIterate& ref, const Vector7& delta,
   const models::EnvironmentDispersion nominal;
   const int nodes = c.n + 1;
   const double dt_k = ref.duration / c.n;
-  socp::ProblemBuilder b;
+  DiscretizationOptions disc;
+  disc.kind = Discretization::kExact;
+  const std::vector<IntervalDynamics> dynamics = Discretize(c.model, ref.x, ref.u, dt_k, disc);
+  std::vector<models::PathValues> path(static_cast<std::size_t>(nodes));
+  for (std::size_t k = 0; k < path.size(); ++k) path[k] = c.model.Path(ref.x[k], nominal);
   Subproblem sp;
+  if (!LinearizationFinite(dynamics, path)) {
+    sp.finite = false;
+    return sp;
+  }
+  socp::ProblemBuilder b;
   sp.nodes.emplace(b, nodes);
   const NodeVariables& v = *sp.nodes;
   sp.duration = b.AddVariables(1);
@@ -127,15 +139,11 @@ Subproblem Build(const Context& c, const FreeIterate& ref, const Vector7& delta,
     if (goal != c.target[t]) sp.terminal_exact = false;
     b.AddEquality(var(v.state(c.n, j), 1.0) - socp::AffineExpression(goal));
   }
-  DiscretizationOptions disc;
-  disc.kind = Discretization::kExact;
   const FreeDuration free_duration{sp.duration, dt_k};
-  AddDynamics(b, v, Discretize(c.model, ref.x, ref.u, dt_k, disc), disc.kind, dt_k, {}, nullptr,
-              &free_duration);
+  AddDynamics(b, v, dynamics, disc.kind, dt_k, {}, nullptr, &free_duration);
   // T: bounds and trust region.
   le({{sp.duration, 1.0}}, std::min(c.t_max, ref.duration + t_trust));
   le({{sp.duration, -1.0}}, -std::max(c.t_min, ref.duration - t_trust));
-  std::vector<models::PathValues> path(static_cast<std::size_t>(nodes));
   const double sigma_max = c.problem.limits.bank_max_deg * kDegToRad;
   const double rate_max = c.problem.limits.bank_rate_max_deg_s * kDegToRad * c.s.time_s();
   const double r_min = c.s.RadiusFromAltitude(c.settings.altitude_min_m);
@@ -147,7 +155,6 @@ Subproblem Build(const Context& c, const FreeIterate& ref, const Vector7& delta,
   for (int i = 0; i < nodes; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Vector7& xk = ref.x[k];
-    path[k] = c.model.Path(xk, nominal);
     AddPathLimits(b, v, i, path[k], xk, c.limits, -1);
     le({{v.state(i, models::kSigma), 1.0}}, sigma_max);
     le({{v.state(i, models::kSigma), -1.0}}, sigma_max);
@@ -291,6 +298,10 @@ ScpResult OptimizeFreeFinalTime(const models::EntryModel& model, const ScpProble
     double widening = 1.0, reach_scale = 1.0;
     for (;;) {
       sp = Build(c, ref, box * widening, c.t_trust * widening, reach_scale, proximal_weight);
+      if (!sp.finite) {
+        sol.status = socp::Status::kNumericalError;
+        break;
+      }
       socp::Solver solver(sp.problem, settings.solver);
       sol = solver.Solve();
       ++result.socp_solves;
@@ -302,7 +313,7 @@ ScpResult OptimizeFreeFinalTime(const models::EntryModel& model, const ScpProble
       if (!infeasible) break;
       if (!detail::NextInfeasibilityRetry(widening, reach_scale)) break;
     }
-    rec.solver_status = socp::ToString(sol.status);
+    rec.solver_status = sp.finite ? socp::ToString(sol.status) : kNonFiniteLinearization;
     rec.trust_radius_scale = widening;
     if (!UsableSolution(sol)) {
       rec.accepted = false;

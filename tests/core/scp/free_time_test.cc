@@ -150,6 +150,22 @@ TEST(FreeFinalTime, ShippedBenchmarkIsFlightVerified) {
   }
 }
 
+// A guess with zero speed at one node has a non-finite linearization: the
+// run ends at subproblem 1 with that status, nothing given to the solver (as
+// in the fixed-time optimizer, scp_test.cc).
+TEST(FreeFinalTime, ANonFiniteLinearizationEndsTheRunWithAStatus) {
+  const Fixture f;
+  const ScpSettings settings = f.Settings(Objective::kMaxFinalSpeed);
+  const ScpProblem problem = f.ProblemAt(1600.0);
+  NodeTrajectory guess = InitialGuess(f.model, problem, settings);
+  guess.x[50][models::kV] = 0.0;
+  const ScpResult r = OptimizeFreeFinalTime(f.model, problem, settings, {}, &guess);
+  EXPECT_EQ(r.status, ScpStatus::kSolverFailure);
+  EXPECT_EQ(r.socp_solves, 0);
+  ASSERT_EQ(r.history.size(), 1u);
+  EXPECT_EQ(r.history[0].solver_status, kNonFiniteLinearization);
+}
+
 TEST(FreeFinalTime, ApiErrors) {
   const Fixture f;
   ScpSettings settings = f.Settings(Objective::kMinFinalSpeed);
