@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "core/common/error.h"
 #include "core/scp/units.h"
+#include "core/solver/cbf.h"
 #include "core/solver/problem_builder.h"
 
 namespace corridor::scp {
@@ -135,7 +137,9 @@ Subproblem Build(const Context& c, const FreeIterate& ref, const Vector7& delta,
     const int j = kTerminalStates[t];
     const double reach = 0.3 * reach_scale * delta[j];
     const double from = ref.x.back()[j];
-    const double goal = std::clamp(c.target[t], from - reach, from + reach);
+    const double goal = c.settings.terminal_continuation
+                            ? std::clamp(c.target[t], from - reach, from + reach)
+                            : c.target[t];
     if (goal != c.target[t]) sp.terminal_exact = false;
     b.AddEquality(var(v.state(c.n, j), 1.0) - socp::AffineExpression(goal));
   }
@@ -252,6 +256,10 @@ ScpResult OptimizeFreeFinalTime(const models::EntryModel& model, const ScpProble
     throw ApiError("OptimizeFreeFinalTime: a free final time supports the basic algorithm only");
   if (problem.elastic_weight > 0.0)
     throw ApiError("OptimizeFreeFinalTime: elastic subproblems are not supported");
+  // Step acceleration is not implemented here; its default ("on for min heat
+  // load") means off under a free final time, and asking for it is an error.
+  if (settings.step_acceleration.value_or(false))
+    throw ApiError("OptimizeFreeFinalTime: step acceleration is not supported");
   const auto start = Clock::now();
   const models::Scaling& s = model.scaling();
   Context c{model,
@@ -302,6 +310,15 @@ ScpResult OptimizeFreeFinalTime(const models::EntryModel& model, const ScpProble
         sol.status = socp::Status::kNumericalError;
         break;
       }
+      if (!settings.export_directory.empty()) {
+        std::filesystem::create_directories(settings.export_directory);
+        socp::WriteCbfFile(
+            socp::FromProblem(sp.problem),
+            widening == 1.0 && reach_scale == 1.0
+                ? fmt::format("{}/iteration_{:03d}.cbf", settings.export_directory, k)
+                : fmt::format("{}/iteration_{:03d}_widened_{:g}_reach_{:g}.cbf",
+                              settings.export_directory, k, widening, reach_scale));
+      }
       socp::Solver solver(sp.problem, settings.solver);
       sol = solver.Solve();
       ++result.socp_solves;
@@ -310,7 +327,7 @@ ScpResult OptimizeFreeFinalTime(const models::EntryModel& model, const ScpProble
       rec.solver_time_s += sol.solve_time_s + sol.setup_time_s;
       const bool infeasible = sol.status == socp::Status::kPrimalInfeasible ||
                               sol.status == socp::Status::kPrimalInfeasibleInaccurate;
-      if (!infeasible) break;
+      if (!infeasible || !settings.infeasibility_retries) break;
       if (!detail::NextInfeasibilityRetry(widening, reach_scale)) break;
     }
     rec.solver_status = sp.finite ? socp::ToString(sol.status) : kNonFiniteLinearization;

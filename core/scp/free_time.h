@@ -14,10 +14,11 @@
 // trust region, the bounds T in [min, max] from the mission, the terminal
 // continuation, the proximal term (with the time step in it) and the
 // infeasibility retries (the trust regions widened 2x up to 16x, then the
-// continuation reach halved down to 1/16). The continuation and the retries
-// are always on here, whatever ScpSettings::terminal_continuation and
-// infeasibility_retries say; step_acceleration and export_directory are not
-// used. It converges when the exact terminal conditions hold, every state
+// continuation reach halved down to 1/16), each switched by its ScpSettings
+// key as in the fixed-time optimizer; export_directory receives every
+// subproblem as CBF under the fixed-time optimizer's file names. Step
+// acceleration is not implemented: its default is off here, and asking for
+// it is an API error. It converges when the exact terminal conditions hold, every state
 // changed by less than its tolerance and T by less than the time tolerance.
 //
 // Objectives: those of ScpSettings::objective (the final speed, or the heat
@@ -26,8 +27,8 @@
 // (negative rewards a longer flight).
 //
 // Exceptions for API errors (invalid settings, a trapezoid discretization,
-// an algorithm other than basic, elastic subproblems, a guessed flight time
-// outside the bounds); the numerical outcome is the ScpResult's status.
+// an algorithm other than basic, elastic subproblems, step acceleration, a
+// guessed flight time outside the bounds); the numerical outcome is the ScpResult's status.
 
 #include "core/mission/mission.h"
 #include "core/scp/scp.h"

@@ -7,10 +7,13 @@
 // finite differences in transcription_test.cc.
 #include "core/scp/free_time.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <vector>
 
 #include "core/common/error.h"
@@ -164,6 +167,61 @@ TEST(FreeFinalTime, ANonFiniteLinearizationEndsTheRunWithAStatus) {
   EXPECT_EQ(r.socp_solves, 0);
   ASSERT_EQ(r.history.size(), 1u);
   EXPECT_EQ(r.history[0].solver_status, kNonFiniteLinearization);
+}
+
+// The settings the fixed-time optimizer honours hold here too.
+// - Retries: from the ramp-grid guess (it ends 5.8 km above the interface,
+//   11 deg of longitude off) the first subproblem is infeasible in the plain
+//   trust region; without the retries the run ends there after one solve, with
+//   them it is solved in a widened one.
+// - Continuation: one iteration from the optimum towards a target moved 5 km
+//   up ends exactly at the new target with the exact terminal conditions, and
+//   0.3 of the 10 km trust region (3 km) above the old one with the
+//   continuation (the interface clearance is off, so the old trajectory is
+//   not held above the new target).
+// - Export: every solved subproblem is written as CBF.
+TEST(FreeFinalTime, TerminalContinuationRetriesAndExportFollowTheSettings) {
+  const Fixture f;
+  const models::Scaling& s = f.model.scaling();
+  ScpSettings settings = f.Settings(Objective::kMaxFinalSpeed);
+  settings.max_iterations = 1;
+  const ScpProblem problem = f.ProblemAt(1600.0);
+  settings.infeasibility_retries = false;
+  const ScpResult plain = OptimizeFreeFinalTime(f.model, problem, settings, {});
+  EXPECT_EQ(plain.status, ScpStatus::kSolverFailure);
+  EXPECT_EQ(plain.socp_solves, 1);
+  settings.infeasibility_retries = true;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / fmt::format("free-time-export-{}", ::getpid());
+  settings.export_directory = dir.string();
+  const ScpResult retried = OptimizeFreeFinalTime(f.model, problem, settings, {});
+  EXPECT_EQ(retried.status, ScpStatus::kMaxIterations) << retried.message;
+  EXPECT_GT(retried.socp_solves, 1);
+  EXPECT_TRUE(std::filesystem::exists(dir / "iteration_001.cbf"));
+  std::filesystem::remove_all(dir);
+  settings.export_directory.clear();
+
+  settings.max_iterations = 30;
+  FreeTimeSettings free_time;
+  free_time.stay_above_interface = false;
+  const ScpResult optimum = OptimizeFreeFinalTime(f.model, problem, settings, free_time);
+  ASSERT_TRUE(optimum.converged()) << optimum.message;
+  ScpProblem raised = problem;
+  raised.final_time_s = optimum.trajectory.time_s.back();
+  raised.target.altitude_m += 5000.0;
+  settings.max_iterations = 1;
+  auto final_altitude_m = [&](bool continuation) {
+    settings.terminal_continuation = continuation;
+    const ScpResult r =
+        OptimizeFreeFinalTime(f.model, raised, settings, free_time, &optimum.trajectory);
+    EXPECT_EQ(r.status, ScpStatus::kMaxIterations) << r.message;
+    return s.AltitudeFromRadius(r.trajectory.x.back()[models::kR]);
+  };
+  EXPECT_NEAR(final_altitude_m(false), raised.target.altitude_m, 1.0);
+  EXPECT_NEAR(final_altitude_m(true), problem.target.altitude_m + 0.3 * settings.trust_region[0],
+              1.0);
+  settings.step_acceleration = true;  // not implemented under a free final time
+  EXPECT_THROW(OptimizeFreeFinalTime(f.model, problem, settings, {}), ApiError);
 }
 
 TEST(FreeFinalTime, ApiErrors) {
