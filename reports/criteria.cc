@@ -12,6 +12,7 @@
 #include "core/common/config_node.h"
 #include "core/common/error.h"
 #include "reports/confidence.h"
+#include "reports/html.h"
 #include "reports/report.h"
 #include "reports/statistics.h"
 
@@ -232,34 +233,13 @@ std::vector<CriterionResult> EvaluateCriteria(const Criteria& criteria, const St
 }
 
 std::string XmlEscape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        // XML 1.0 forbids most control characters; keep tab, CR and LF.
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') {
-          out += ' ';
-        } else {
-          out += c;
-        }
-    }
+  // XML 1.0 forbids most control characters; keep tab, CR and LF. The
+  // entities are those of HTML, which XML reads alike.
+  std::string allowed = text;
+  for (char& c : allowed) {
+    if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') c = ' ';
   }
-  return out;
+  return HtmlEscape(allowed);
 }
 
 void WriteJunit(std::ostream& out, const Criteria& criteria, const Store& store,

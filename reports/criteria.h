@@ -84,7 +84,9 @@ std::vector<CriterionResult> EvaluateCriteria(const Criteria& criteria, const St
 void WriteJunit(std::ostream& out, const Criteria& criteria, const Store& store,
                 const std::vector<CriterionResult>& results, double time_s);
 
-// Escapes text for XML content and attribute values.
+// Escapes text for XML content and attribute values: HtmlEscape() (the
+// apostrophe as &#39;), with the control characters XML 1.0 forbids (all
+// below 0x20 but tab, LF and CR) replaced by spaces.
 std::string XmlEscape(const std::string& text);
 
 }  // namespace corridor::reports

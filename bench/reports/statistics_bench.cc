@@ -13,7 +13,7 @@
 namespace corridor::reports {
 namespace {
 
-std::vector<double> normal_sample(std::size_t n, double mean, std::uint32_t seed) {
+std::vector<double> NormalSample(std::size_t n, double mean, std::uint32_t seed) {
   std::mt19937_64 gen(seed);
   std::normal_distribution<double> dist(mean, 1.0);
   std::vector<double> x(n);
@@ -22,35 +22,32 @@ std::vector<double> normal_sample(std::size_t n, double mean, std::uint32_t seed
 }
 
 void BM_Summarize(benchmark::State& state) {
-  const std::vector<double> x = normal_sample(static_cast<std::size_t>(state.range(0)), 0.0, 1);
+  const std::vector<double> x = NormalSample(static_cast<std::size_t>(state.range(0)), 0.0, 1);
   for (auto _ : state) benchmark::DoNotOptimize(Summarize(x));
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_Summarize)->Arg(1000)->Arg(100000);
 
-void BM_Spearman(benchmark::State& state) {
+// A statistic of two samples of range(0) values each, the second one's mean
+// shifted by `shift` standard deviations.
+template <typename Statistic>
+void BM_TwoSamples(benchmark::State& state, Statistic statistic, double shift,
+                   std::uint32_t first_seed) {
   const auto n = static_cast<std::size_t>(state.range(0));
-  const std::vector<double> x = normal_sample(n, 0.0, 2);
-  const std::vector<double> y = normal_sample(n, 0.0, 3);
-  for (auto _ : state) benchmark::DoNotOptimize(Spearman(x, y));
+  const std::vector<double> x = NormalSample(n, 0.0, first_seed);
+  const std::vector<double> y = NormalSample(n, shift, first_seed + 1);
+  for (auto _ : state) benchmark::DoNotOptimize(statistic(x, y));
 }
-BENCHMARK(BM_Spearman)->Arg(10000);
-
-void BM_MannWhitney(benchmark::State& state) {
-  const auto n = static_cast<std::size_t>(state.range(0));
-  const std::vector<double> b = normal_sample(n, 0.0, 4);
-  const std::vector<double> c = normal_sample(n, 0.1, 5);
-  for (auto _ : state) benchmark::DoNotOptimize(MannWhitneyU(b, c));
-}
-BENCHMARK(BM_MannWhitney)->Arg(10000);
+BENCHMARK_CAPTURE(BM_TwoSamples, Spearman, &Spearman, 0.0, 2)->Arg(10000);
+BENCHMARK_CAPTURE(BM_TwoSamples, MannWhitney, &MannWhitneyU, 0.1, 4)->Arg(10000);
 
 // range(0) values per sample; range(1) the candidate's mean shift in tenths
 // of a standard deviation. The exact p-value costs about 2 D n^2 steps, so a
 // large shift (large D) is the expensive case.
 void BM_KolmogorovSmirnov(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
-  const std::vector<double> b = normal_sample(n, 0.0, 6);
-  const std::vector<double> c = normal_sample(n, 0.1 * static_cast<double>(state.range(1)), 7);
+  const std::vector<double> b = NormalSample(n, 0.0, 6);
+  const std::vector<double> c = NormalSample(n, 0.1 * static_cast<double>(state.range(1)), 7);
   for (auto _ : state) benchmark::DoNotOptimize(KsTwoSample(b, c));
   state.counters["D"] = KsTwoSample(b, c).statistic;
 }

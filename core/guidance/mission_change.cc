@@ -2,31 +2,36 @@
 
 namespace corridor::guidance {
 
+namespace {
+
+// The dissertation's four in-flight target changes (Table 6.2): when each
+// happens and the target coordinates it moves (unset ones keep the base's).
+struct NamedChange {
+  const char* name;
+  double time_s;
+  std::optional<double> altitude_m, longitude_deg, latitude_deg;
+};
+const NamedChange kNamedChanges[] = {{"case1", 480.0, std::nullopt, 14.0, 69.0},
+                                     {"case2", 480.0, 24000.0, 10.0, std::nullopt},
+                                     {"case3", 720.0, 24000.0, std::nullopt, 69.0},
+                                     {"case4", 720.0, std::nullopt, 10.0, 71.0}};
+
+}  // namespace
+
 std::optional<MissionChange> NamedMissionChange(const std::string& name,
                                                 const mission::Target& base) {
-  MissionChange c;
-  c.name = name;
-  c.target = base;
-  if (name == "case1") {
-    c.time_s = 480.0;
-    c.target.longitude_deg = 14.0;
-    c.target.latitude_deg = 69.0;
-  } else if (name == "case2") {
-    c.time_s = 480.0;
-    c.target.altitude_m = 24000.0;
-    c.target.longitude_deg = 10.0;
-  } else if (name == "case3") {
-    c.time_s = 720.0;
-    c.target.altitude_m = 24000.0;
-    c.target.latitude_deg = 69.0;
-  } else if (name == "case4") {
-    c.time_s = 720.0;
-    c.target.longitude_deg = 10.0;
-    c.target.latitude_deg = 71.0;
-  } else {
-    return std::nullopt;
+  for (const NamedChange& n : kNamedChanges) {
+    if (name != n.name) continue;
+    MissionChange c;
+    c.name = name;
+    c.time_s = n.time_s;
+    c.target = base;
+    c.target.altitude_m = n.altitude_m.value_or(base.altitude_m);
+    c.target.longitude_deg = n.longitude_deg.value_or(base.longitude_deg);
+    c.target.latitude_deg = n.latitude_deg.value_or(base.latitude_deg);
+    return c;
   }
-  return c;
+  return std::nullopt;
 }
 
 MissionChange ParseMissionChange(const ConfigNode& node, const mission::Mission& m) {

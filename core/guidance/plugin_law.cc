@@ -52,16 +52,8 @@ corridor_state ToC(const plant::FlightState& s) {
           s.speed_m_s, s.flight_path_deg, s.heading_deg,   s.bank_deg};
 }
 plant::FlightState FromC(const corridor_state& s) {
-  plant::FlightState f;
-  f.time_s = s.time_s;
-  f.altitude_m = s.altitude_m;
-  f.longitude_deg = s.longitude_deg;
-  f.latitude_deg = s.latitude_deg;
-  f.speed_m_s = s.speed_m_s;
-  f.flight_path_deg = s.flight_path_deg;
-  f.heading_deg = s.heading_deg;
-  f.bank_deg = s.bank_deg;
-  return f;
+  return {s.time_s,    s.altitude_m,      s.longitude_deg, s.latitude_deg,
+          s.speed_m_s, s.flight_path_deg, s.heading_deg,   s.bank_deg};
 }
 corridor_target ToC(const mission::Target& t) {
   return {t.altitude_m, t.longitude_deg, t.latitude_deg, t.flight_path_deg, t.heading_deg};

@@ -45,10 +45,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-using detail::kHeatObjectiveScale;
 using detail::kTerminalStates;
 using detail::ToScaledPerState;
-using detail::ToSiPerState;
 
 // An iterate: the nodes and the dimensionless flight time T.
 struct FreeIterate {
@@ -136,35 +134,20 @@ Subproblem Build(const Context& c, const FreeIterate& ref, const Vector7& delta,
   le({{sp.duration, 1.0}}, std::min(c.t_max, ref.duration + t_trust));
   le({{sp.duration, -1.0}}, -std::max(c.t_min, ref.duration - t_trust));
   std::vector<models::PathValues> path(static_cast<std::size_t>(nodes));
-  const double sigma_max = c.problem.limits.bank_max_deg * kDegToRad;
-  const double rate_max = c.problem.limits.bank_rate_max_deg_s * kDegToRad * c.s.time_s();
-  const double r_min = c.s.RadiusFromAltitude(c.settings.altitude_min_m);
-  const double r_max = c.s.RadiusFromAltitude(c.settings.altitude_max_m);
-  const double v_min = c.s.SpeedToScaled(c.settings.speed_min_m_s);
-  const double v_max = c.s.SpeedToScaled(c.settings.speed_max_m_s);
-  const double g_min = c.settings.flight_path_min_deg * kDegToRad;
-  const double g_max = c.settings.flight_path_max_deg * kDegToRad;
+  const detail::NodeBounds bounds = detail::NodeBoundsOf(c.problem, c.settings, c.s);
   for (int i = 0; i < nodes; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Vector7& xk = ref.x[k];
     path[k] = c.model.Path(xk, nominal);
     AddPathLimits(b, v, i, path[k], xk, c.limits, -1);
-    le({{v.state(i, models::kSigma), 1.0}}, sigma_max);
-    le({{v.state(i, models::kSigma), -1.0}}, sigma_max);
-    le({{v.bank_rate(i), 1.0}}, rate_max);
-    le({{v.bank_rate(i), -1.0}}, rate_max);
-    le({{v.state(i, models::kR), 1.0}}, r_max);
-    le({{v.state(i, models::kR), -1.0}}, -r_min);
+    detail::AddBankAndRadiusBounds(b, v, i, bounds);
     if (c.free_time.stay_above_interface && i < c.n) {
       const bool early = (c.n - i) * dt_k * c.s.time_s() > c.free_time.interface_clearance_lead_s;
       const double floor_r =
           c.target[0] + (early ? c.free_time.interface_clearance_m / c.s.length_m() : 0.0);
       le({{v.state(i, models::kR), -1.0}}, -floor_r);
     }
-    le({{v.state(i, models::kV), 1.0}}, v_max);
-    le({{v.state(i, models::kV), -1.0}}, -v_min);
-    le({{v.state(i, models::kGamma), 1.0}}, g_max);
-    le({{v.state(i, models::kGamma), -1.0}}, -g_min);
+    detail::AddSpeedAndFlightPathBounds(b, v, i, bounds);
     for (int j = 0; j < 7; ++j) {
       le({{v.state(i, j), 1.0}}, xk[j] + delta[j]);
       le({{v.state(i, j), -1.0}}, -xk[j] + delta[j]);
@@ -214,7 +197,7 @@ Subproblem Build(const Context& c, const FreeIterate& ref, const Vector7& delta,
       // dt q(x) ~ dt^k q^k + dt^k grad q . (x - x^k) + q^k (T / N - dt^k).
       for (int i = 0; i < nodes; ++i) {
         const auto k = static_cast<std::size_t>(i);
-        const double w = (i == 0 || i == c.n ? 0.5 : 1.0) * kHeatObjectiveScale / 1e3;
+        const double w = (i == 0 || i == c.n ? 0.5 : 1.0) * detail::kHeatObjectiveScale / 1e3;
         const models::PathValues& p = path[k];
         const Vector7& xk = ref.x[k];
         objective.Add(v.state(i, models::kR), w * dt_k * p.heat_rate_gradient[models::kR]);
@@ -293,12 +276,7 @@ ScpResult OptimizeFreeFinalTime(const models::EntryModel& model, const ScpProble
       sp = Build(c, ref, box * widening, c.t_trust * widening, reach_scale, proximal_weight);
       socp::Solver solver(sp.problem, settings.solver);
       sol = solver.Solve();
-      ++result.socp_solves;
-      result.solver_time_s += sol.solve_time_s + sol.setup_time_s;
-      rec.solver_iterations += sol.iterations;
-      rec.solver_time_s += sol.solve_time_s + sol.setup_time_s;
-      const bool infeasible = sol.status == socp::Status::kPrimalInfeasible ||
-                              sol.status == socp::Status::kPrimalInfeasibleInaccurate;
+      const bool infeasible = detail::RecordSolve(sol, result, rec);
       if (!infeasible) break;
       if (!detail::NextInfeasibilityRetry(widening, reach_scale)) break;
     }
@@ -324,7 +302,7 @@ ScpResult OptimizeFreeFinalTime(const models::EntryModel& model, const ScpProble
     for (std::size_t i = 0; i < z.x.size(); ++i)
       change = change.cwiseMax((z.x[i] - ref.x[i]).cwiseAbs());
     const double t_change = std::abs(z.duration - ref.duration);
-    rec.max_change = ToSiPerState(change, s);
+    rec.max_change = detail::ToSiPerState(change, s);
     const bool small = k > 1 && sp.terminal_exact && (change.array() <= tolerance.array()).all() &&
                        t_change <= t_tolerance;
     // The adaptive proximal weight of the basic algorithm (core/scp/scp.h).

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "core/common/enum_names.h"
 #include "core/common/error.h"
 #include "core/plant/plant.h"
 #include "core/scp/units.h"
@@ -158,14 +159,7 @@ class Transcription {
       for (const auto& [col, c] : terms) e.Add(col, c);
       b.AddInequality(e);
     };
-    const double sigma_max = problem_.limits.bank_max_deg * kDegToRad;
-    const double rate_max = problem_.limits.bank_rate_max_deg_s * kDegToRad * s_.time_s();
-    const double r_min = s_.RadiusFromAltitude(settings_.altitude_min_m);
-    const double r_max = s_.RadiusFromAltitude(settings_.altitude_max_m);
-    const double v_min = s_.SpeedToScaled(settings_.speed_min_m_s);
-    const double v_max = s_.SpeedToScaled(settings_.speed_max_m_s);
-    const double g_min = settings_.flight_path_min_deg * kDegToRad;
-    const double g_max = settings_.flight_path_max_deg * kDegToRad;
+    const detail::NodeBounds bounds = detail::NodeBoundsOf(problem_, settings_, s_);
     const bool box_trust = !line_search;
     for (int i = 0; i < nodes_; ++i) {
       const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
@@ -173,17 +167,9 @@ class Transcription {
       AddPathLimits(b, v, i, path_[static_cast<std::size_t>(i)], xk, limits_,
                     elastic_ ? path_elastic_ + i : -1);
       if (elastic_) le({{path_elastic_ + i, -1.0}}, 0.0);
-      le({{v.state(i, models::kSigma), 1.0}}, sigma_max);
-      le({{v.state(i, models::kSigma), -1.0}}, sigma_max);
-      le({{v.bank_rate(i), 1.0}}, rate_max);
-      le({{v.bank_rate(i), -1.0}}, rate_max);
-      // State bounds (5.43).
-      le({{v.state(i, models::kR), 1.0}}, r_max);
-      le({{v.state(i, models::kR), -1.0}}, -r_min);
-      le({{v.state(i, models::kV), 1.0}}, v_max);
-      le({{v.state(i, models::kV), -1.0}}, -v_min);
-      le({{v.state(i, models::kGamma), 1.0}}, g_max);
-      le({{v.state(i, models::kGamma), -1.0}}, -g_min);
+      // Bank limits and the state bounds (5.43).
+      detail::AddBankAndRadiusBounds(b, v, i, bounds);
+      detail::AddSpeedAndFlightPathBounds(b, v, i, bounds);
       if (box_trust) {  // (5.46) componentwise
         for (int j = 0; j < 7; ++j) {
           le({{v.state(i, j), 1.0}}, xk[j] + delta[j]);
@@ -328,44 +314,33 @@ class Transcription {
   // The nonlinear objective in the SOCP's dimensionless units (5.71, 5.84),
   // without the virtual-control penalty (MeritTerms).
   double Objective(const Iterate& z) const {
-    double j = 0.0;
-    switch (settings_.objective) {
-      case Objective::kMinFinalSpeed:
-        j = z.x.back()[models::kV];
-        break;
-      case Objective::kMaxFinalSpeed:
-        j = -z.x.back()[models::kV];
-        break;
-      case Objective::kMinHeatLoad:
-        j = HeatLoadSeedUnits(z) * kHeatObjectiveScale;
-        break;
-    }
+    const double j = settings_.objective == Objective::kMinHeatLoad
+                         ? HeatLoadSeedUnits(z) * kHeatObjectiveScale
+                         : FinalSpeedObjective(z);
     return j + ObjectiveExtras(z);
+  }
+
+  // The final-speed objectives (+-V_N), linear in the state and so their own
+  // linearization.
+  double FinalSpeedObjective(const Iterate& z) const {
+    return settings_.objective == Objective::kMaxFinalSpeed ? -z.x.back()[models::kV]
+                                                            : z.x.back()[models::kV];
   }
 
   // The subproblem's linearized objective (5.80) about the reference of the
   // last Build(), without the virtual-control penalty and the proximal term.
   double LinearizedObjective(const Iterate& z) const {
+    if (settings_.objective != Objective::kMinHeatLoad)
+      return FinalSpeedObjective(z) + ObjectiveExtras(z);
     double j = 0.0;
-    switch (settings_.objective) {
-      case Objective::kMinFinalSpeed:
-        j = z.x.back()[models::kV];
-        break;
-      case Objective::kMaxFinalSpeed:
-        j = -z.x.back()[models::kV];
-        break;
-      case Objective::kMinHeatLoad:
-        for (int i = 0; i < nodes_; ++i) {
-          const auto k = static_cast<std::size_t>(i);
-          const double w = (i == 0 || i == n_ ? 0.5 : 1.0) * dt_ * kHeatObjectiveScale / 1e3;
-          const models::PathValues& p = path_[k];
-          j += w * (p.heat_rate_W_m2 +
-                    p.heat_rate_gradient[models::kR] *
-                        (z.x[k][models::kR] - path_point_[k][models::kR]) +
-                    p.heat_rate_gradient[models::kV] *
-                        (z.x[k][models::kV] - path_point_[k][models::kV]));
-        }
-        break;
+    for (int i = 0; i < nodes_; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const double w = (i == 0 || i == n_ ? 0.5 : 1.0) * dt_ * kHeatObjectiveScale / 1e3;
+      const models::PathValues& p = path_[k];
+      j += w *
+           (p.heat_rate_W_m2 +
+            p.heat_rate_gradient[models::kR] * (z.x[k][models::kR] - path_point_[k][models::kR]) +
+            p.heat_rate_gradient[models::kV] * (z.x[k][models::kV] - path_point_[k][models::kV]));
     }
     return j + ObjectiveExtras(z);
   }
@@ -518,84 +493,50 @@ bool UsableSolution(const socp::Result& r) {
          r.dual_residual <= 1e-6 && r.relative_gap <= 1e-3;
 }
 
-const char* ToString(Objective objective) {
-  switch (objective) {
-    case Objective::kMinFinalSpeed:
-      return "min-final-speed";
-    case Objective::kMaxFinalSpeed:
-      return "max-final-speed";
-    case Objective::kMinHeatLoad:
-      return "min-heat-load";
-  }
-  return "unknown";
-}
+namespace {
 
-const char* ToString(Algorithm algorithm) {
-  switch (algorithm) {
-    case Algorithm::kBasic:
-      return "basic";
-    case Algorithm::kLineSearch:
-      return "line-search";
-    case Algorithm::kTrustRegion:
-      return "trust-region";
-  }
-  return "unknown";
-}
+constexpr EnumName<Objective> kObjectiveNames[] = {{Objective::kMinFinalSpeed, "min-final-speed"},
+                                                   {Objective::kMaxFinalSpeed, "max-final-speed"},
+                                                   {Objective::kMinHeatLoad, "min-heat-load"}};
+constexpr EnumName<Algorithm> kAlgorithmNames[] = {{Algorithm::kBasic, "basic"},
+                                                   {Algorithm::kLineSearch, "line-search"},
+                                                   {Algorithm::kTrustRegion, "trust-region"}};
+constexpr EnumName<ScpStatus> kStatusNames[] = {
+    {ScpStatus::kConverged, "converged"},
+    {ScpStatus::kMaxIterations, "max_iterations"},
+    {ScpStatus::kSolverFailure, "solver_failure"},
+    {ScpStatus::kLineSearchFailure, "line_search_failure"}};
+constexpr EnumName<Method> kMethodNames[] = {{Method::kCorridor, "corridor"},
+                                             {Method::kSeed, "seed"}};
+constexpr EnumName<InitialGuessKind> kInitialGuessNames[] = {
+    {InitialGuessKind::kRampGrid, "ramp-grid"},
+    {InitialGuessKind::kConstantControl, "constant-control"}};
 
-const char* ToString(ScpStatus status) {
-  switch (status) {
-    case ScpStatus::kConverged:
-      return "converged";
-    case ScpStatus::kMaxIterations:
-      return "max_iterations";
-    case ScpStatus::kSolverFailure:
-      return "solver_failure";
-    case ScpStatus::kLineSearchFailure:
-      return "line_search_failure";
-  }
-  return "unknown";
-}
+}  // namespace
+
+const char* ToString(Objective objective) { return NameIn(kObjectiveNames, objective); }
+const char* ToString(Algorithm algorithm) { return NameIn(kAlgorithmNames, algorithm); }
+const char* ToString(ScpStatus status) { return NameIn(kStatusNames, status); }
+const char* ToString(Method method) { return NameIn(kMethodNames, method); }
+const char* ToString(InitialGuessKind kind) { return NameIn(kInitialGuessNames, kind); }
 
 Objective ParseObjective(const std::string& name, const std::string& source,
                          const std::string& field) {
-  for (Objective o :
-       {Objective::kMinFinalSpeed, Objective::kMaxFinalSpeed, Objective::kMinHeatLoad}) {
-    if (name == ToString(o)) return o;
-  }
-  throw InputError(
-      source, 0, field,
-      fmt::format("expected min-final-speed, max-final-speed or min-heat-load, found '{}'", name));
+  return ValueNamedIn(kObjectiveNames, name, source, field);
 }
 
 Algorithm ParseAlgorithm(const std::string& name, const std::string& source,
                          const std::string& field) {
-  for (Algorithm a : {Algorithm::kBasic, Algorithm::kLineSearch, Algorithm::kTrustRegion}) {
-    if (name == ToString(a)) return a;
-  }
-  throw InputError(source, 0, field,
-                   fmt::format("expected basic, line-search or trust-region, found '{}'", name));
+  return ValueNamedIn(kAlgorithmNames, name, source, field);
 }
-
-const char* ToString(Method method) { return method == Method::kSeed ? "seed" : "corridor"; }
 
 Method ParseMethod(const std::string& name, const std::string& source, const std::string& field) {
-  for (Method m : {Method::kCorridor, Method::kSeed}) {
-    if (name == ToString(m)) return m;
-  }
-  throw InputError(source, 0, field, fmt::format("expected corridor or seed, found '{}'", name));
-}
-
-const char* ToString(InitialGuessKind kind) {
-  return kind == InitialGuessKind::kConstantControl ? "constant-control" : "ramp-grid";
+  return ValueNamedIn(kMethodNames, name, source, field);
 }
 
 InitialGuessKind ParseInitialGuessKind(const std::string& name, const std::string& source,
                                        const std::string& field) {
-  for (InitialGuessKind k : {InitialGuessKind::kRampGrid, InitialGuessKind::kConstantControl}) {
-    if (name == ToString(k)) return k;
-  }
-  throw InputError(source, 0, field,
-                   fmt::format("expected ramp-grid or constant-control, found '{}'", name));
+  return ValueNamedIn(kInitialGuessNames, name, source, field);
 }
 
 void ApplySeedMethod(ScpSettings& s) {
@@ -1055,12 +996,7 @@ struct ScpOptimizer::State {
         solver->UpdateObjectiveConstant(prob.objective_constant);
       }
       sol = solver->Solve();
-      ++result.socp_solves;
-      result.solver_time_s += sol.solve_time_s + sol.setup_time_s;
-      rec.solver_iterations += sol.iterations;
-      rec.solver_time_s += sol.solve_time_s + sol.setup_time_s;
-      const bool infeasible = sol.status == socp::Status::kPrimalInfeasible ||
-                              sol.status == socp::Status::kPrimalInfeasibleInaccurate;
+      const bool infeasible = detail::RecordSolve(sol, result, rec);
       if (!infeasible || !settings.infeasibility_retries) break;
       if (!detail::NextInfeasibilityRetry(widening, reach_scale)) break;
     }

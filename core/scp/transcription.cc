@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/common/enum_names.h"
 #include "core/common/error.h"
 
 namespace corridor::scp {
@@ -11,22 +12,20 @@ namespace corridor::scp {
 using models::Matrix7;
 using models::Vector7;
 
+namespace {
+
+constexpr EnumName<Discretization> kDiscretizationNames[] = {
+    {Discretization::kTrapezoid, "trapezoid"}, {Discretization::kExact, "exact"}};
+
+}  // namespace
+
 const char* ToString(Discretization discretization) {
-  switch (discretization) {
-    case Discretization::kTrapezoid:
-      return "trapezoid";
-    case Discretization::kExact:
-      return "exact";
-  }
-  return "unknown";
+  return NameIn(kDiscretizationNames, discretization);
 }
 
 Discretization ParseDiscretization(const std::string& name, const std::string& source,
                                    const std::string& field) {
-  for (Discretization d : {Discretization::kTrapezoid, Discretization::kExact}) {
-    if (name == ToString(d)) return d;
-  }
-  throw InputError(source, 0, field, fmt::format("expected trapezoid or exact, found '{}'", name));
+  return ValueNamedIn(kDiscretizationNames, name, source, field);
 }
 
 int ExactSubsteps(double interval_s) {

@@ -1,11 +1,14 @@
 #pragma once
-// Private to core/scp: the unit conversions, constants and the infeasibility
-// retry schedule that the fixed-time optimizer (scp.cc) and the
-// free-final-time optimizer (free_time.cc) share.
+// Private to core/scp: the unit conversions, constants, node bounds,
+// solve accounting and the infeasibility retry schedule that the fixed-time
+// optimizer (scp.cc) and the free-final-time optimizer (free_time.cc) share.
 
 #include "core/models/entry_dynamics.h"
 #include "core/models/planet.h"
 #include "core/scp/scp.h"
+#include "core/scp/transcription.h"
+#include "core/solver/problem_builder.h"
+#include "core/solver/socp.h"
 
 namespace corridor::scp::detail {
 
@@ -32,6 +35,72 @@ inline StateVectorSi ToSiPerState(const models::Vector7& v, const models::Scalin
   return {v[0] * s.length_m(),     v[1] * models::kRadToDeg, v[2] * models::kRadToDeg,
           v[3] * s.speed_m_s(),    v[4] * models::kRadToDeg, v[5] * models::kRadToDeg,
           v[6] * models::kRadToDeg};
+}
+
+// The box bounds of every node in the SOCP's dimensionless units: the bank
+// angle and bank rate within the mission's limits, and the state bounds
+// (5.43) on r, V and gamma from the settings.
+struct NodeBounds {
+  double sigma_max = 0.0;
+  double rate_max = 0.0;
+  double r_min = 0.0, r_max = 0.0;
+  double v_min = 0.0, v_max = 0.0;
+  double gamma_min = 0.0, gamma_max = 0.0;
+};
+
+inline NodeBounds NodeBoundsOf(const ScpProblem& problem, const ScpSettings& settings,
+                               const models::Scaling& s) {
+  NodeBounds n;
+  n.sigma_max = problem.limits.bank_max_deg * models::kDegToRad;
+  n.rate_max = problem.limits.bank_rate_max_deg_s * models::kDegToRad * s.time_s();
+  n.r_min = s.RadiusFromAltitude(settings.altitude_min_m);
+  n.r_max = s.RadiusFromAltitude(settings.altitude_max_m);
+  n.v_min = s.SpeedToScaled(settings.speed_min_m_s);
+  n.v_max = s.SpeedToScaled(settings.speed_max_m_s);
+  n.gamma_min = settings.flight_path_min_deg * models::kDegToRad;
+  n.gamma_max = settings.flight_path_max_deg * models::kDegToRad;
+  return n;
+}
+
+// Adds the orthant row coefficient * x_column <= rhs.
+inline void AddBound(socp::ProblemBuilder& b, int column, double coefficient, double rhs) {
+  socp::AffineExpression e(-rhs);
+  e.Add(column, coefficient);
+  b.AddInequality(e);
+}
+
+// Adds node i's rows |sigma_i| <= sigma_max, |u_i| <= rate_max and
+// r_min <= r_i <= r_max, in this order.
+inline void AddBankAndRadiusBounds(socp::ProblemBuilder& b, const NodeVariables& v, int i,
+                                   const NodeBounds& n) {
+  AddBound(b, v.state(i, models::kSigma), 1.0, n.sigma_max);
+  AddBound(b, v.state(i, models::kSigma), -1.0, n.sigma_max);
+  AddBound(b, v.bank_rate(i), 1.0, n.rate_max);
+  AddBound(b, v.bank_rate(i), -1.0, n.rate_max);
+  AddBound(b, v.state(i, models::kR), 1.0, n.r_max);
+  AddBound(b, v.state(i, models::kR), -1.0, -n.r_min);
+}
+
+// Adds node i's rows v_min <= V_i <= v_max and gamma_min <= gamma_i <=
+// gamma_max, in this order.
+inline void AddSpeedAndFlightPathBounds(socp::ProblemBuilder& b, const NodeVariables& v, int i,
+                                        const NodeBounds& n) {
+  AddBound(b, v.state(i, models::kV), 1.0, n.v_max);
+  AddBound(b, v.state(i, models::kV), -1.0, -n.v_min);
+  AddBound(b, v.state(i, models::kGamma), 1.0, n.gamma_max);
+  AddBound(b, v.state(i, models::kGamma), -1.0, -n.gamma_min);
+}
+
+// Counts one subproblem solve in the run's totals and in the iteration's
+// record, and returns whether the solver found the subproblem primal
+// infeasible (what the retry schedule below responds to).
+inline bool RecordSolve(const socp::Result& sol, ScpResult& result, IterationRecord& rec) {
+  ++result.socp_solves;
+  result.solver_time_s += sol.solve_time_s + sol.setup_time_s;
+  rec.solver_iterations += sol.iterations;
+  rec.solver_time_s += sol.solve_time_s + sol.setup_time_s;
+  return sol.status == socp::Status::kPrimalInfeasible ||
+         sol.status == socp::Status::kPrimalInfeasibleInaccurate;
 }
 
 // The schedule of an infeasible subproblem's retries: the trust region is

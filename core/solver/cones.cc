@@ -28,6 +28,19 @@ double JNormSquared(const double* v, int q) {
   return (v[0] - tail) * (v[0] + tail);
 }
 
+// Calls f(k, q, a_k, b_k, out_k) for every second-order cone k of `cones`
+// (dimension q), with a_k, b_k and out_k pointing at that cone's block of
+// the vectors a, b and out.
+template <typename F>
+void ForEachSocBlock(const ConeSet& cones, const Eigen::Ref<const Eigen::VectorXd>& a,
+                     const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> out,
+                     F&& f) {
+  for (int k = 0; k < cones.num_soc(); ++k) {
+    const int o = cones.soc_offset(k);
+    f(k, cones.soc_dim(k), a.data() + o, b.data() + o, out.data() + o);
+  }
+}
+
 }  // namespace
 
 ConeSet::ConeSet(const Cones& cones) : nonnegative_(cones.nonnegative) {
@@ -150,86 +163,66 @@ bool ConeSet::ComputeScaling(const Eigen::Ref<const Eigen::VectorXd>& s,
 void ConeSet::ApplyW(const NtScaling& scaling, const Eigen::Ref<const Eigen::VectorXd>& v,
                      Eigen::Ref<Eigen::VectorXd> out) const {
   for (int i = 0; i < nonnegative_; ++i) out(i) = scaling.w(i) * v(i);
-  for (int k = 0; k < num_soc(); ++k) {
-    const int o = soc_offset(k);
-    const int q = soc_dim(k);
-    const double* w = scaling.w.data() + o;
-    const double* vp = v.data() + o;
-    double* op = out.data() + o;
-    const double eta = scaling.eta(k);
-    const double w1v1 = TailDot(w, vp, q);
-    const double factor = vp[0] + w1v1 / (1.0 + w[0]);
-    op[0] = eta * (w[0] * vp[0] + w1v1);
-    for (int i = 1; i < q; ++i) op[i] = eta * (vp[i] + factor * w[i]);
-  }
+  ForEachSocBlock(*this, scaling.w, v, out,
+                  [&](int k, int q, const double* w, const double* vp, double* op) {
+                    const double eta = scaling.eta(k);
+                    const double w1v1 = TailDot(w, vp, q);
+                    const double factor = vp[0] + w1v1 / (1.0 + w[0]);
+                    op[0] = eta * (w[0] * vp[0] + w1v1);
+                    for (int i = 1; i < q; ++i) op[i] = eta * (vp[i] + factor * w[i]);
+                  });
 }
 
 void ConeSet::ApplyWInverse(const NtScaling& scaling, const Eigen::Ref<const Eigen::VectorXd>& v,
                             Eigen::Ref<Eigen::VectorXd> out) const {
   for (int i = 0; i < nonnegative_; ++i) out(i) = v(i) / scaling.w(i);
-  for (int k = 0; k < num_soc(); ++k) {
-    const int o = soc_offset(k);
-    const int q = soc_dim(k);
-    const double* w = scaling.w.data() + o;
-    const double* vp = v.data() + o;
-    double* op = out.data() + o;
-    const double inv_eta = 1.0 / scaling.eta(k);
-    const double w1v1 = TailDot(w, vp, q);
-    const double factor = -vp[0] + w1v1 / (1.0 + w[0]);
-    op[0] = inv_eta * (w[0] * vp[0] - w1v1);
-    for (int i = 1; i < q; ++i) op[i] = inv_eta * (vp[i] + factor * w[i]);
-  }
+  ForEachSocBlock(*this, scaling.w, v, out,
+                  [&](int k, int q, const double* w, const double* vp, double* op) {
+                    const double inv_eta = 1.0 / scaling.eta(k);
+                    const double w1v1 = TailDot(w, vp, q);
+                    const double factor = -vp[0] + w1v1 / (1.0 + w[0]);
+                    op[0] = inv_eta * (w[0] * vp[0] - w1v1);
+                    for (int i = 1; i < q; ++i) op[i] = inv_eta * (vp[i] + factor * w[i]);
+                  });
 }
 
 void ConeSet::ApplyWSquared(const NtScaling& scaling, const Eigen::Ref<const Eigen::VectorXd>& v,
                             Eigen::Ref<Eigen::VectorXd> out) const {
   // W^2 = eta^2 (2 w w' - J) on a cone, diag(w^2) on the orthant.
   for (int i = 0; i < nonnegative_; ++i) out(i) = scaling.w(i) * scaling.w(i) * v(i);
-  for (int k = 0; k < num_soc(); ++k) {
-    const int o = soc_offset(k);
-    const int q = soc_dim(k);
-    const double* w = scaling.w.data() + o;
-    const double* vp = v.data() + o;
-    double* op = out.data() + o;
-    const double eta2 = scaling.eta(k) * scaling.eta(k);
-    const double wv = w[0] * vp[0] + TailDot(w, vp, q);
-    op[0] = eta2 * (2.0 * w[0] * wv - vp[0]);
-    for (int i = 1; i < q; ++i) op[i] = eta2 * (2.0 * w[i] * wv + vp[i]);
-  }
+  ForEachSocBlock(*this, scaling.w, v, out,
+                  [&](int k, int q, const double* w, const double* vp, double* op) {
+                    const double eta2 = scaling.eta(k) * scaling.eta(k);
+                    const double wv = w[0] * vp[0] + TailDot(w, vp, q);
+                    op[0] = eta2 * (2.0 * w[0] * wv - vp[0]);
+                    for (int i = 1; i < q; ++i) op[i] = eta2 * (2.0 * w[i] * wv + vp[i]);
+                  });
 }
 
 void ConeSet::JordanProduct(const Eigen::Ref<const Eigen::VectorXd>& u,
                             const Eigen::Ref<const Eigen::VectorXd>& v,
                             Eigen::Ref<Eigen::VectorXd> out) const {
   for (int i = 0; i < nonnegative_; ++i) out(i) = u(i) * v(i);
-  for (int k = 0; k < num_soc(); ++k) {
-    const int o = soc_offset(k);
-    const int q = soc_dim(k);
-    const double* up = u.data() + o;
-    const double* vp = v.data() + o;
-    double* op = out.data() + o;
+  ForEachSocBlock(*this, u, v, out, [](int, int q, const double* up, const double* vp, double* op) {
     const double u0 = up[0];
     const double v0 = vp[0];
     op[0] = u0 * v0 + TailDot(up, vp, q);
     for (int i = 1; i < q; ++i) op[i] = u0 * vp[i] + v0 * up[i];
-  }
+  });
 }
 
 void ConeSet::JordanDivide(const Eigen::Ref<const Eigen::VectorXd>& lambda,
                            const Eigen::Ref<const Eigen::VectorXd>& v,
                            Eigen::Ref<Eigen::VectorXd> out) const {
   for (int i = 0; i < nonnegative_; ++i) out(i) = v(i) / lambda(i);
-  for (int k = 0; k < num_soc(); ++k) {
-    const int o = soc_offset(k);
-    const int q = soc_dim(k);
-    const double* lp = lambda.data() + o;
-    const double* vp = v.data() + o;
-    double* op = out.data() + o;
-    // lambda o x = v: x0 = (l0 v0 - l1'v1) / (l0^2 - ||l1||^2), x1 = (v1 - x0 l1) / l0.
-    const double x0 = (lp[0] * vp[0] - TailDot(lp, vp, q)) / JNormSquared(lp, q);
-    op[0] = x0;
-    for (int i = 1; i < q; ++i) op[i] = (vp[i] - x0 * lp[i]) / lp[0];
-  }
+  ForEachSocBlock(*this, lambda, v, out,
+                  [](int, int q, const double* lp, const double* vp, double* op) {
+                    // lambda o x = v: x0 = (l0 v0 - l1'v1) / (l0^2 - ||l1||^2),
+                    // x1 = (v1 - x0 l1) / l0.
+                    const double x0 = (lp[0] * vp[0] - TailDot(lp, vp, q)) / JNormSquared(lp, q);
+                    op[0] = x0;
+                    for (int i = 1; i < q; ++i) op[i] = (vp[i] - x0 * lp[i]) / lp[0];
+                  });
 }
 
 }  // namespace corridor::socp

@@ -13,6 +13,25 @@ extern "C" {
 #include "core/common/error.h"
 
 namespace corridor::socp {
+namespace {
+
+// Calls f(p, pi, pj) for every entry p of the compressed-column pattern
+// (col_start, rows) of an n x n matrix, where (pi, pj) is the entry's
+// position (row, column) after the permutation `inverse_perm` (old index to
+// new index).
+template <typename F>
+void ForEachPermutedEntry(int n, const std::vector<int>& col_start, const std::vector<int>& rows,
+                          const std::vector<int>& inverse_perm, F&& f) {
+  for (int j = 0; j < n; ++j) {
+    const int pj = inverse_perm[static_cast<std::size_t>(j)];
+    for (int p = col_start[static_cast<std::size_t>(j)];
+         p < col_start[static_cast<std::size_t>(j) + 1]; ++p) {
+      f(p, inverse_perm[static_cast<std::size_t>(rows[static_cast<std::size_t>(p)])], pj);
+    }
+  }
+}
+
+}  // namespace
 
 void QuasiDefiniteLdl::Analyze(int n, const std::vector<int>& col_start,
                                const std::vector<int>& rows,
@@ -77,31 +96,18 @@ void QuasiDefiniteLdl::Analyze(int n, const std::vector<int>& col_start,
 
   // Permuted upper triangle C = P A P' and the map from input entries.
   c_start_.assign(un + 1, 0);
-  for (int j = 0; j < n; ++j) {
-    for (int p = col_start[static_cast<std::size_t>(j)];
-         p < col_start[static_cast<std::size_t>(j) + 1]; ++p) {
-      const int i = rows[static_cast<std::size_t>(p)];
-      const int pi = inverse_perm_[static_cast<std::size_t>(i)];
-      const int pj = inverse_perm_[static_cast<std::size_t>(j)];
-      ++c_start_[static_cast<std::size_t>(std::max(pi, pj)) + 1];
-    }
-  }
+  ForEachPermutedEntry(n, col_start, rows, inverse_perm_, [&](int, int pi, int pj) {
+    ++c_start_[static_cast<std::size_t>(std::max(pi, pj)) + 1];
+  });
   for (std::size_t k = 0; k < un; ++k) c_start_[k + 1] += c_start_[k];
   std::vector<int> next(c_start_.begin(), c_start_.end() - 1);
   c_rows_.assign(nnz, 0);
   entry_map_.assign(nnz, 0);
-  for (int j = 0; j < n; ++j) {
-    for (int p = col_start[static_cast<std::size_t>(j)];
-         p < col_start[static_cast<std::size_t>(j) + 1]; ++p) {
-      const int i = rows[static_cast<std::size_t>(p)];
-      const int pi = inverse_perm_[static_cast<std::size_t>(i)];
-      const int pj = inverse_perm_[static_cast<std::size_t>(j)];
-      const auto column = static_cast<std::size_t>(std::max(pi, pj));
-      const int q = next[column]++;
-      c_rows_[static_cast<std::size_t>(q)] = std::min(pi, pj);
-      entry_map_[static_cast<std::size_t>(p)] = q;
-    }
-  }
+  ForEachPermutedEntry(n, col_start, rows, inverse_perm_, [&](int p, int pi, int pj) {
+    const int q = next[static_cast<std::size_t>(std::max(pi, pj))]++;
+    c_rows_[static_cast<std::size_t>(q)] = std::min(pi, pj);
+    entry_map_[static_cast<std::size_t>(p)] = q;
+  });
   values_.assign(nnz, 0.0);
 
   // Elimination tree and column counts of L (SuiteSparse LDL, no permutation

@@ -41,6 +41,21 @@ inline void WriteMessage(const char* text, char* message, size_t message_size) {
   message[n] = '\0';
 }
 
+// Runs `body` and returns 0, or, when it throws, writes the exception's
+// message into the buffer and returns 1: the C interface's error convention.
+template <typename Body>
+int ReturnCodeOf(Body&& body, char* message, size_t message_size) noexcept {
+  try {
+    body();
+    return 0;
+  } catch (const std::exception& e) {
+    WriteMessage(e.what(), message, message_size);
+  } catch (...) {
+    WriteMessage("an unknown exception", message, message_size);
+  }
+  return 1;
+}
+
 // The host services with exceptions instead of return codes.
 class Host {
  public:
@@ -83,30 +98,20 @@ class Host {
   extern "C" CORRIDOR_PLUGIN_EXPORT int corridor_guidance_create(                                 \
       const char* settings_json, const corridor_host* host, void** law, char* message,            \
       size_t message_size) {                                                                      \
-    try {                                                                                         \
-      std::unique_ptr<::corridor::plugin::Law> made =                                             \
-          FACTORY(std::string(settings_json ? settings_json : "{}"), *host);                      \
-      *law = made.release();                                                                      \
-      return 0;                                                                                   \
-    } catch (const std::exception& e) {                                                           \
-      ::corridor::plugin::WriteMessage(e.what(), message, message_size);                          \
-    } catch (...) {                                                                               \
-      ::corridor::plugin::WriteMessage("an unknown exception", message, message_size);            \
-    }                                                                                             \
-    return 1;                                                                                     \
+    return ::corridor::plugin::ReturnCodeOf(                                                      \
+        [&] {                                                                                     \
+          std::unique_ptr<::corridor::plugin::Law> made =                                         \
+              FACTORY(std::string(settings_json ? settings_json : "{}"), *host);                  \
+          *law = made.release();                                                                  \
+        },                                                                                        \
+        message, message_size);                                                                   \
   }                                                                                               \
   extern "C" CORRIDOR_PLUGIN_EXPORT int corridor_guidance_cycle(                                  \
       void* law, const corridor_cycle_input* input, corridor_cycle_output* output, char* message, \
       size_t message_size) {                                                                      \
-    try {                                                                                         \
-      static_cast<::corridor::plugin::Law*>(law)->Cycle(*input, *output);                         \
-      return 0;                                                                                   \
-    } catch (const std::exception& e) {                                                           \
-      ::corridor::plugin::WriteMessage(e.what(), message, message_size);                          \
-    } catch (...) {                                                                               \
-      ::corridor::plugin::WriteMessage("an unknown exception", message, message_size);            \
-    }                                                                                             \
-    return 1;                                                                                     \
+    return ::corridor::plugin::ReturnCodeOf(                                                      \
+        [&] { static_cast<::corridor::plugin::Law*>(law)->Cycle(*input, *output); }, message,     \
+        message_size);                                                                            \
   }                                                                                               \
   extern "C" CORRIDOR_PLUGIN_EXPORT void corridor_guidance_destroy(void* law) {                   \
     delete static_cast<::corridor::plugin::Law*>(law);                                            \

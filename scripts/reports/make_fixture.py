@@ -37,6 +37,8 @@ from scipy import stats
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import make_reference  # noqa: E402  (the reference implementations)
 
+from reference_text import fmt
+
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests", "reports",
                    "data")
 
@@ -59,15 +61,6 @@ FAILURES = {  # trial index: (status, reason, margins measured?)
     310: (2, "guidance failure: reference solve primal_infeasible", True),
     389: (3, "exception: bank command out of range", False),
 }
-
-
-def fmt(v):
-    v = float(v)
-    if math.isnan(v):
-        return "nan"
-    if math.isinf(v):
-        return "inf" if v > 0 else "-inf"
-    return repr(v)
 
 
 def haversine_m(lat, lon, lat0, lon0, radius_m=6371008.8):

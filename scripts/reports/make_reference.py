@@ -25,17 +25,10 @@ import numpy as np
 import scipy
 from scipy import stats
 
+from reference_text import fmt
+
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests", "reports",
                    "data")
-
-
-def fmt(v):
-    v = float(v)
-    if math.isnan(v):
-        return "nan"
-    if math.isinf(v):
-        return "inf" if v > 0 else "-inf"
-    return repr(v)
 
 
 class Writer:

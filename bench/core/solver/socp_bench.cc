@@ -196,20 +196,13 @@ void BM_CbfFile(benchmark::State& state) {
 }
 
 BENCHMARK(BM_CbfFile)->DenseRange(0, 11)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_EntryShapedSetupAndSolve)
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
-    ->Arg(400)
-    ->Arg(800)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_EntryShapedUpdateAndResolve)
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
-    ->Arg(400)
-    ->Arg(800)
-    ->Unit(benchmark::kMillisecond);
+// The entry-shaped problems' sizes (intervals).
+void EntrySizes(benchmark::internal::Benchmark* b) {
+  for (const int intervals : {50, 100, 200, 400, 800}) b->Arg(intervals);
+  b->Unit(benchmark::kMillisecond);
+}
+BENCHMARK(BM_EntryShapedSetupAndSolve)->Apply(EntrySizes);
+BENCHMARK(BM_EntryShapedUpdateAndResolve)->Apply(EntrySizes);
 
 }  // namespace
 }  // namespace corridor::socp
