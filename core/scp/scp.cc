@@ -11,6 +11,7 @@
 #include "core/common/enum_names.h"
 #include "core/common/error.h"
 #include "core/plant/plant.h"
+#include "core/scp/settings_ranges.h"
 #include "core/scp/units.h"
 #include "core/solver/cbf.h"
 #include "core/solver/problem_builder.h"
@@ -631,40 +632,62 @@ StateVectorSi ScpSettings::Tolerance() const {
   return {200.0, 0.1, 0.1, 1.0, 0.1, 0.1, 1.0};
 }
 
+namespace {
+
+constexpr ScpRealSetting kRealSettings[] = {
+    {"slack_weight", &ScpSettings::slack_weight, 1e-12, 1e12},
+    {"merit_dynamics_weight", &ScpSettings::merit_dynamics_weight, 1e-12, 1e12},
+    {"merit_path_weight", &ScpSettings::merit_path_weight, 1e-12, 1e12},
+    {"merit_terminal_weight", &ScpSettings::merit_terminal_weight, 0.0, 1e12},
+    {"control_regularization", &ScpSettings::control_regularization, 0.0, 1e6},
+    {"proximal_weight", &ScpSettings::proximal_weight, 0.0, 1e6},
+    {"proximal_decay", &ScpSettings::proximal_decay, kProximalDecayMin, 1.0},
+    {"goldstein_parameter", &ScpSettings::goldstein_parameter, 1e-6, 0.499999},
+    {"contraction", &ScpSettings::contraction, 1e-3, 0.999},
+    {"virtual_control_weight", &ScpSettings::virtual_control_weight, 1e-12, 1e12},
+    {"acceptance_ratio", &ScpSettings::acceptance_ratio, 1e-6, 0.999999},
+    {"trust_region_growth", &ScpSettings::trust_region_growth, 1.000001, 100.0},
+    {"trust_region_shrink", &ScpSettings::trust_region_shrink, 1e-6, 0.999999},
+    {"initial_guess_bank_rate_deg_s", &ScpSettings::initial_guess_bank_rate_deg_s, -90.0, 90.0},
+};
+
+constexpr ScpIntegerSetting kIntegerSettings[] = {
+    {"nodes", &ScpSettings::intervals, 4, 5000},
+    {"max_iterations", &ScpSettings::max_iterations, 1, 1000},
+    {"max_line_search_steps", &ScpSettings::max_line_search_steps, 1, 100},
+};
+
+// The per-state settings and the names of their entries.
+constexpr const char* kPerStateNames[7] = {"altitude_m", "longitude_deg",   "latitude_deg",
+                                           "speed_m_s",  "flight_path_deg", "heading_deg",
+                                           "bank_deg"};
+
+bool InPerStateRange(const StateVectorSi& v) {
+  return std::all_of(v.begin(), v.end(),
+                     [](double x) { return x >= kPerStateSettingMin && x <= kPerStateSettingMax; });
+}
+
+}  // namespace
+
+std::span<const ScpRealSetting> ScpRealSettings() { return kRealSettings; }
+std::span<const ScpIntegerSetting> ScpIntegerSettings() { return kIntegerSettings; }
+
 void ScpSettings::Validate() const {
   auto fail = [](const std::string& what) { throw ApiError("ScpSettings: " + what); };
-  if (intervals < 4 || intervals > 5000) fail("intervals must be in [4, 5000]");
-  if (max_iterations < 1 || max_iterations > 1000) fail("max_iterations must be in [1, 1000]");
-  for (int j = 0; j < 7; ++j) {
-    if (!(trust_region[static_cast<std::size_t>(j)] > 0.0))
-      fail("trust_region entries must be positive");
-    if (!(initial_trust_region[static_cast<std::size_t>(j)] > 0.0)) {
-      fail("initial_trust_region entries must be positive");
-    }
-    if (!(Tolerance()[static_cast<std::size_t>(j)] > 0.0))
-      fail("tolerance entries must be positive");
+  for (const ScpIntegerSetting& d : kIntegerSettings) {
+    const int v = this->*d.member;
+    if (v < d.min || v > d.max) fail(fmt::format("{} must be in [{}, {}]", d.key, d.min, d.max));
   }
-  if (!(slack_weight > 0.0)) fail("slack_weight must be positive");
-  if (!(control_regularization >= 0.0)) fail("control_regularization must be >= 0");
-  if (!(proximal_weight >= 0.0)) fail("proximal_weight must be >= 0");
-  if (!(proximal_decay >= kProximalDecayMin && proximal_decay <= 1.0))
-    fail(fmt::format("proximal_decay must be in [{:g}, 1]", kProximalDecayMin));
-  if (!(merit_terminal_weight >= 0.0 && merit_terminal_weight <= 1e12))
-    fail("merit_terminal_weight must be in [0, 1e12]");
-  if (!(merit_dynamics_weight > 0.0) || !(merit_path_weight > 0.0))
-    fail("merit weights must be positive");
-  if (!(goldstein_parameter > 0.0 && goldstein_parameter < 0.5))
-    fail("goldstein_parameter must be in (0, 0.5)");
-  if (!(contraction > 0.0 && contraction < 1.0)) fail("contraction must be in (0, 1)");
-  if (max_line_search_steps < 1) fail("max_line_search_steps must be >= 1");
-  if (!(std::abs(initial_guess_bank_rate_deg_s) <= 90.0))
-    fail("initial_guess_bank_rate_deg_s must be within +-90");
-  if (!(virtual_control_weight > 0.0)) fail("virtual_control_weight must be positive");
-  if (!(acceptance_ratio > 0.0 && acceptance_ratio < 1.0))
-    fail("acceptance_ratio must be in (0, 1)");
-  if (!(trust_region_growth > 1.0)) fail("trust_region_growth must be > 1");
-  if (!(trust_region_shrink > 0.0 && trust_region_shrink < 1.0))
-    fail("trust_region_shrink must be in (0, 1)");
+  for (const ScpRealSetting& d : kRealSettings) {
+    const double v = this->*d.member;
+    if (!(v >= d.min && v <= d.max))
+      fail(fmt::format("{} must be in [{:g}, {:g}]", d.key, d.min, d.max));
+  }
+  const std::string per_state =
+      fmt::format(" entries must be in [{:g}, {:g}]", kPerStateSettingMin, kPerStateSettingMax);
+  if (!InPerStateRange(trust_region)) fail("trust_region" + per_state);
+  if (!InPerStateRange(initial_trust_region)) fail("initial_trust_region" + per_state);
+  if (!InPerStateRange(Tolerance())) fail("tolerance" + per_state);
   if (!(altitude_max_m > altitude_min_m)) fail("altitude_max_m must exceed altitude_min_m");
   if (!(speed_max_m_s > speed_min_m_s && speed_min_m_s > 0.0))
     fail("speed bounds must satisfy 0 < min < max");
@@ -674,35 +697,21 @@ void ScpSettings::Validate() const {
 }
 
 ScpSettings ParseScpSettings(const ConfigNode& node) {
-  node.ExpectOnly({"method",
-                   "objective",
-                   "algorithm",
-                   "nodes",
-                   "discretization",
-                   "max_iterations",
-                   "trust_region",
-                   "initial_trust_region",
-                   "tolerance",
-                   "slack_weight",
-                   "merit_dynamics_weight",
-                   "merit_path_weight",
-                   "control_regularization",
-                   "proximal_weight",
-                   "proximal_decay",
-                   "step_acceleration",
-                   "goldstein_parameter",
-                   "contraction",
-                   "max_line_search_steps",
-                   "virtual_control_weight",
-                   "acceptance_ratio",
-                   "trust_region_growth",
-                   "trust_region_shrink",
-                   "initial_guess_bank_deg",
-                   "initial_guess",
-                   "initial_guess_bank_rate_deg_s",
-                   "terminal_continuation",
-                   "infeasibility_retries",
-                   "merit_terminal_weight"});
+  std::vector<std::string> keys = {"method",
+                                   "objective",
+                                   "algorithm",
+                                   "discretization",
+                                   "trust_region",
+                                   "initial_trust_region",
+                                   "tolerance",
+                                   "step_acceleration",
+                                   "initial_guess_bank_deg",
+                                   "initial_guess",
+                                   "terminal_continuation",
+                                   "infeasibility_retries"};
+  for (const ScpIntegerSetting& d : kIntegerSettings) keys.emplace_back(d.key);
+  for (const ScpRealSetting& d : kRealSettings) keys.emplace_back(d.key);
+  node.ExpectOnly(keys);
   ScpSettings s;
   if (node.Has("method") &&
       ParseMethod(node.GetString("method"), node.source(), "optimizer.method") == Method::kSeed) {
@@ -714,20 +723,25 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
   if (node.Has("algorithm")) {
     s.algorithm = ParseAlgorithm(node.GetString("algorithm"), node.source(), "optimizer.algorithm");
   }
-  s.intervals = static_cast<int>(node.GetIntIn("nodes", 4, 5000, s.intervals));
   if (node.Has("discretization")) {
     s.discretization = ParseDiscretization(node.GetString("discretization"), node.source(),
                                            "optimizer.discretization");
   }
-  s.max_iterations = static_cast<int>(node.GetIntIn("max_iterations", 1, 1000, s.max_iterations));
+  for (const ScpIntegerSetting& d : kIntegerSettings) {
+    s.*d.member = static_cast<int>(node.GetIntIn(d.key, d.min, d.max, s.*d.member));
+  }
+  for (const ScpRealSetting& d : kRealSettings) {
+    s.*d.member = node.GetDoubleIn(d.key, d.min, d.max, s.*d.member);
+  }
   auto read7 = [&](const char* key, StateVectorSi& out) {
     if (!node.Has(key)) return;
     const ConfigNode child = node.Child(key);
-    child.ExpectOnly({"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s", "flight_path_deg",
-                      "heading_deg", "bank_deg"});
-    const char* names[7] = {"altitude_m",      "longitude_deg", "latitude_deg", "speed_m_s",
-                            "flight_path_deg", "heading_deg",   "bank_deg"};
-    for (std::size_t j = 0; j < 7; ++j) out[j] = child.GetDoubleIn(names[j], 1e-9, 1e9, out[j]);
+    child.ExpectOnly(
+        std::vector<std::string>(std::begin(kPerStateNames), std::end(kPerStateNames)));
+    for (std::size_t j = 0; j < 7; ++j) {
+      out[j] =
+          child.GetDoubleIn(kPerStateNames[j], kPerStateSettingMin, kPerStateSettingMax, out[j]);
+    }
   };
   read7("trust_region", s.trust_region);
   read7("initial_trust_region", s.initial_trust_region);
@@ -736,27 +750,7 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
     read7("tolerance", t);
     s.tolerance = t;
   }
-  s.slack_weight = node.GetDoubleIn("slack_weight", 1e-12, 1e12, s.slack_weight);
-  s.control_regularization =
-      node.GetDoubleIn("control_regularization", 0.0, 1e6, s.control_regularization);
-  s.proximal_weight = node.GetDoubleIn("proximal_weight", 0.0, 1e6, s.proximal_weight);
-  s.proximal_decay = node.GetDoubleIn("proximal_decay", kProximalDecayMin, 1.0, s.proximal_decay);
   if (node.Has("step_acceleration")) s.step_acceleration = node.GetBool("step_acceleration");
-  s.merit_dynamics_weight =
-      node.GetDoubleIn("merit_dynamics_weight", 1e-12, 1e12, s.merit_dynamics_weight);
-  s.merit_path_weight = node.GetDoubleIn("merit_path_weight", 1e-12, 1e12, s.merit_path_weight);
-  s.goldstein_parameter =
-      node.GetDoubleIn("goldstein_parameter", 1e-6, 0.499999, s.goldstein_parameter);
-  s.contraction = node.GetDoubleIn("contraction", 1e-3, 0.999, s.contraction);
-  s.max_line_search_steps =
-      static_cast<int>(node.GetIntIn("max_line_search_steps", 1, 100, s.max_line_search_steps));
-  s.virtual_control_weight =
-      node.GetDoubleIn("virtual_control_weight", 1e-12, 1e12, s.virtual_control_weight);
-  s.acceptance_ratio = node.GetDoubleIn("acceptance_ratio", 1e-6, 0.999999, s.acceptance_ratio);
-  s.trust_region_growth =
-      node.GetDoubleIn("trust_region_growth", 1.000001, 100.0, s.trust_region_growth);
-  s.trust_region_shrink =
-      node.GetDoubleIn("trust_region_shrink", 1e-6, 0.999999, s.trust_region_shrink);
   if (node.Has("initial_guess_bank_deg") && !(node.Child("initial_guess_bank_deg").IsScalar() &&
                                               node.GetString("initial_guess_bank_deg") == "auto")) {
     const ConfigNode banks = node.Child("initial_guess_bank_deg");
@@ -770,12 +764,8 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
     s.initial_guess = ParseInitialGuessKind(node.GetString("initial_guess"), node.source(),
                                             "optimizer.initial_guess");
   }
-  s.initial_guess_bank_rate_deg_s = node.GetDoubleIn("initial_guess_bank_rate_deg_s", -90.0, 90.0,
-                                                     s.initial_guess_bank_rate_deg_s);
   s.terminal_continuation = node.GetBool("terminal_continuation", s.terminal_continuation);
   s.infeasibility_retries = node.GetBool("infeasibility_retries", s.infeasibility_retries);
-  s.merit_terminal_weight =
-      node.GetDoubleIn("merit_terminal_weight", 0.0, 1e12, s.merit_terminal_weight);
   return s;
 }
 

@@ -9,10 +9,13 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
+#include <string>
 
 #include "bench/core/scp/mission_sweep.h"
 #include "core/common/error.h"
+#include "core/scp/settings_ranges.h"
 #include "core/scp/verification.h"
 #include "core/solver/cbf.h"
 
@@ -405,6 +408,81 @@ TEST(ScpSettings, ValidationAndParsing) {
   const ConfigNode low = ConfigNode::LoadString(
       fmt::format("optimizer:\n  proximal_decay: {}\n", 0.5 * kProximalDecayMin), "m.yaml");
   EXPECT_THROW(ParseScpSettings(low.Child("optimizer")), InputError);
+}
+
+// Every numeric setting has one range, which both the mission parser and
+// Validate() apply: each bound is accepted by both, and a value just outside
+// it is rejected by both (InputError naming the field, ApiError).
+TEST(ScpSettings, ParserAndValidateShareEveryRange) {
+  ScpSettings defaults;
+  EXPECT_NO_THROW(defaults.Validate());
+  auto parse = [](const std::string& key, const std::string& value) {
+    const ConfigNode root =
+        ConfigNode::LoadString(fmt::format("optimizer:\n  {}: {}\n", key, value), "m.yaml");
+    return ParseScpSettings(root.Child("optimizer"));
+  };
+  auto expect_rejected = [&](const std::string& key, const std::string& value, ScpSettings s) {
+    EXPECT_THROW(s.Validate(), ApiError) << key << " = " << value;
+    try {
+      parse(key, value);
+      ADD_FAILURE() << key << " = " << value << " parsed";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "optimizer." + key) << e.what();
+    }
+  };
+  ASSERT_FALSE(ScpRealSettings().empty());
+  for (const ScpRealSetting& d : ScpRealSettings()) {
+    SCOPED_TRACE(d.key);
+    EXPECT_GE(defaults.*d.member, d.min);
+    EXPECT_LE(defaults.*d.member, d.max);
+    for (const double bound : {d.min, d.max}) {
+      ScpSettings s;
+      s.*d.member = bound;
+      EXPECT_NO_THROW(s.Validate());
+      EXPECT_EQ(parse(d.key, fmt::format("{}", bound)).*d.member, bound);
+    }
+    const double below = d.min - std::max(0.5 * std::abs(d.min), 1e-15);
+    const double above = d.max + std::max(0.5 * std::abs(d.max), 1e-15);
+    for (const double outside : {below, above}) {
+      ScpSettings s;
+      s.*d.member = outside;
+      expect_rejected(d.key, fmt::format("{}", outside), s);
+    }
+  }
+  ASSERT_FALSE(ScpIntegerSettings().empty());
+  for (const ScpIntegerSetting& d : ScpIntegerSettings()) {
+    SCOPED_TRACE(d.key);
+    for (const int bound : {d.min, d.max}) {
+      ScpSettings s;
+      s.*d.member = bound;
+      EXPECT_NO_THROW(s.Validate());
+      EXPECT_EQ(parse(d.key, std::to_string(bound)).*d.member, bound);
+    }
+    for (const int outside : {d.min - 1, d.max + 1}) {
+      ScpSettings s;
+      s.*d.member = outside;
+      expect_rejected(d.key, std::to_string(outside), s);
+    }
+  }
+  // The per-state vectors: one range for every entry.
+  ScpSettings low;
+  low.trust_region[3] = kPerStateSettingMin;
+  EXPECT_NO_THROW(low.Validate());
+  low.trust_region[3] = 0.5 * kPerStateSettingMin;
+  EXPECT_THROW(low.Validate(), ApiError);
+  const ConfigNode root = ConfigNode::LoadString(
+      fmt::format("optimizer:\n  tolerance: {{speed_m_s: {}}}\n", 2.0 * kPerStateSettingMax),
+      "m.yaml");
+  try {
+    ParseScpSettings(root.Child("optimizer"));
+    ADD_FAILURE() << "parsed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "optimizer.tolerance.speed_m_s") << e.what();
+  }
+  ScpSettings high;
+  high.tolerance = high.Tolerance();
+  (*high.tolerance)[3] = 2.0 * kPerStateSettingMax;
+  EXPECT_THROW(high.Validate(), ApiError);
 }
 
 // The Goldstein conditions (5.75) with merit 1 at the base point, slope -1
