@@ -56,7 +56,7 @@ int RunCheck(const CheckArgs& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::size_t failed = 0;
   std::cout << fmt::format("store     {} ({} trials, {} failed)\ncriteria  {}\n\n", store.path,
-                           store.trials(), store.failed(), criteria.source);
+                           store.trials(), store.Failed(), criteria.source);
   for (const reports::CriterionResult& r : results) {
     if (!r.passed) ++failed;
     std::cout << fmt::format("{}  {}\n      {}\n", r.passed ? "PASS" : "FAIL", r.criterion.name,

@@ -60,9 +60,9 @@ bool Held(const montecarlo::TrialRecord& record, const std::string& constraint) 
 void RecordStop(const std::string& store_path, const std::string& criteria_path,
                 const reports::SequentialStop& stop) {
   h5::File file = h5::File::Open(store_path, h5::OpenMode::kReadWrite);
-  file.SetAttribute("stop_rule", stop.rule());
+  file.SetAttribute("stop_rule", stop.Rule());
   file.SetAttribute("stop_criteria_file", criteria_path);
-  file.SetAttribute("stop_decision", stop.verdict());
+  file.SetAttribute("stop_decision", stop.Verdict());
   file.SetAttribute("stop_decided_at_trials", static_cast<std::int64_t>(stop.decided_at()));
   std::string decisions;
   for (const reports::SequentialCriterion& c : stop.criteria()) {
@@ -99,7 +99,7 @@ int RunRun(const RunArgs& args) {
   if (!args.stop_when_decided.empty()) {
     sequential.emplace(reports::LoadCriteria(args.stop_when_decided));
     auto add = [&sequential](const montecarlo::TrialRecord& record) {
-      return sequential->add(
+      return sequential->Add(
           [&record](const std::string& constraint) { return Held(record, constraint); });
     };
     // The rule must see every trial from the first, in trial order: on a
@@ -142,7 +142,7 @@ int RunRun(const RunArgs& args) {
     RecordStop(options.out_path, args.stop_when_decided, *sequential);
     std::cout << fmt::format(
         "sequential stop  {} after {} trials ({})\n",
-        sequential->decided() ? "gate decided: " + sequential->verdict()
+        sequential->decided() ? "gate decided: " + sequential->Verdict()
                               : std::string("not decided"),
         sequential->decided() ? sequential->decided_at() : sequential->trials(),
         args.stop_when_decided);

@@ -158,12 +158,12 @@ Comparison CompareStores(const Store& baseline, const Store& candidate,
                                     baseline.trials(), violations(candidate, c),
                                     candidate.trials()));
   }
-  out.rates.push_back(CompareRate("failed", baseline.failed(), baseline.trials(),
-                                  candidate.failed(), candidate.trials()));
+  out.rates.push_back(CompareRate("failed", baseline.Failed(), baseline.trials(),
+                                  candidate.Failed(), candidate.trials()));
 
   for (const NumericColumn& b : baseline.columns) {
     if (b.name == "trial_index" || b.name == "status") continue;
-    const NumericColumn* c = candidate.find(b.name);
+    const NumericColumn* c = candidate.Find(b.name);
     if (c == nullptr) {
       out.only_in_baseline.push_back(b.name);
       continue;
@@ -171,11 +171,11 @@ Comparison CompareStores(const Store& baseline, const Store& candidate,
     out.distributions.push_back(CompareDistribution(b.name, b.values, c->values));
   }
   for (const NumericColumn& c : candidate.columns) {
-    if (baseline.find(c.name) == nullptr) out.only_in_candidate.push_back(c.name);
+    if (baseline.Find(c.name) == nullptr) out.only_in_candidate.push_back(c.name);
   }
   for (const char* name : {"reference_solve_s", "tracking_solve_s"}) {
-    const NumericColumn* b = baseline.cycles ? baseline.cycles->find(name) : nullptr;
-    const NumericColumn* c = candidate.cycles ? candidate.cycles->find(name) : nullptr;
+    const NumericColumn* b = baseline.cycles ? baseline.cycles->Find(name) : nullptr;
+    const NumericColumn* c = candidate.cycles ? candidate.cycles->Find(name) : nullptr;
     const std::string metric = std::string("cycles/") + name;
     if (b && c) {
       out.distributions.push_back(CompareDistribution(metric, b->values, c->values));

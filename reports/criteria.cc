@@ -194,11 +194,11 @@ std::vector<CriterionResult> EvaluateCriteria(const Criteria& criteria, const St
       if (c.metric.rfind(cycles_prefix, 0) == 0) {
         if (store.cycles) {
           if (const NumericColumn* col =
-                  store.cycles->find(c.metric.substr(cycles_prefix.size()))) {
+                  store.cycles->Find(c.metric.substr(cycles_prefix.size()))) {
             values = &col->values;
           }
         }
-      } else if (const NumericColumn* col = store.find(c.metric)) {
+      } else if (const NumericColumn* col = store.Find(c.metric)) {
         values = &col->values;
       }
       if (values == nullptr) {
@@ -265,7 +265,7 @@ void WriteJunit(std::ostream& out, const Criteria& criteria, const Store& store,
       << "      <property name=\"store\" value=\"" << XmlEscape(store.path) << "\"/>\n"
       << "      <property name=\"criteria\" value=\"" << XmlEscape(criteria.source) << "\"/>\n"
       << "      <property name=\"trials\" value=\"" << store.trials() << "\"/>\n"
-      << "      <property name=\"failed_trials\" value=\"" << store.failed() << "\"/>\n"
+      << "      <property name=\"failed_trials\" value=\"" << store.Failed() << "\"/>\n"
       << "    </properties>\n";
   for (const CriterionResult& r : results) {
     const std::string what = r.criterion.kind == Criterion::Kind::kProbability

@@ -205,7 +205,7 @@ std::string RenderHtml(const Report& r, const PlotSet& plots) {
             : fmt::format(", most often &ldquo;{}&rdquo; ({})",
                           HtmlEscape(r.failures.front().reason), r.failures.front().count))
     << ".</li>\n";
-  if (const MetricSummary* miss = r.metric("miss_distance_m")) {
+  if (const MetricSummary* miss = r.Metric("miss_distance_m")) {
     const double p =
         miss->summary.percentiles.empty() ? std::nan("") : miss->summary.percentiles.back().value;
     o << "<li><b>miss distance</b>: median "

@@ -399,7 +399,7 @@ const TrajectorySeries* WorstStored(const Store& store, double& worst_margin) {
     double m = store.status[it->second] != 0 ? -std::numeric_limits<double>::infinity()
                                              : std::numeric_limits<double>::infinity();
     for (const char* c : kConstraintNames) {
-      const double v = store.find(std::string("margin_") + c)->values[it->second];
+      const double v = store.Find(std::string("margin_") + c)->values[it->second];
       if (std::isfinite(v)) m = std::min(m, v);
     }
     if (worst == nullptr || m < worst_margin) {
@@ -670,7 +670,7 @@ void SensitivityPlots(const TempDir& dir, const Store& store, const Report& repo
       return std::abs(sens.rank.coefficients[a]) > std::abs(sens.rank.coefficients[b]);
     });
     if (order.size() > 3) order.resize(3);
-    const NumericColumn* y = store.find(sens.output);
+    const NumericColumn* y = store.Find(sens.output);
     const bool km = sens.output == "miss_distance_m";
     const std::string id = "scatter_" + sens.output;
     std::string s = Header(dir.file(id + ".svg"), 980, 340);
@@ -860,17 +860,17 @@ PlotSet RenderPlots(const Store& store, const Report& report,
   // Margins.
   for (const char* c : kConstraintNames) {
     const std::string name = std::string("margin_") + c;
-    const ConstraintResult* r = report.constraint(c);
-    const double limit = store.limit(c);
+    const ConstraintResult* r = report.Constraint(c);
+    const double limit = store.Limit(c);
     const std::string caption = fmt::format(
         "margin = 1 - peak / limit{}; negative means the constraint was violated. Held in {} of "
         "{} trials (failed trials count as not held).",
         std::isfinite(limit) ? fmt::format(" (limit {} {})", G(limit), ConstraintUnits(c)) : "",
         r->held, r->trials);
     DistributionPlot(dir, name, fmt::format("{} margin", c), caption, name + " (1)",
-                     store.find(name)->values, {{0.0, "limit"}}, set);
+                     store.Find(name)->values, {{0.0, "limit"}}, set);
   }
-  if (const NumericColumn* miss = store.find("miss_distance_m")) {
+  if (const NumericColumn* miss = store.Find("miss_distance_m")) {
     std::vector<double> km;
     for (const double v : miss->values) km.push_back(v / 1000.0);
     DistributionPlot(dir, "miss_distance", "Miss distance",
@@ -914,7 +914,7 @@ PlotSet RenderPlots(const Store& store, const Report& report,
                             "common time grid; at each time only trajectories still flying "
                             "count. The dashed line is the limit.",
                             xs.size()),
-                "time (s)", s.label, b, store.limit(s.constraint), 1.0, set);
+                "time (s)", s.label, b, store.Limit(s.constraint), 1.0, set);
     }
     CorridorPlot(dir, store, true, boundaries, set);
     CorridorPlot(dir, store, false, boundaries, set);
@@ -927,7 +927,7 @@ PlotSet RenderPlots(const Store& store, const Report& report,
   if (store.cycles) {
     std::vector<std::pair<std::string, std::vector<double>>> series;
     for (const char* name : {"reference_solve_s", "tracking_solve_s"}) {
-      if (const NumericColumn* c = store.cycles->find(name)) series.emplace_back(name, c->values);
+      if (const NumericColumn* c = store.cycles->Find(name)) series.emplace_back(name, c->values);
     }
     if (!series.empty()) {
       CdfCurves(dir, "solver_cycles", "Guidance-cycle solve times",
@@ -940,7 +940,7 @@ PlotSet RenderPlots(const Store& store, const Report& report,
   {
     std::vector<std::pair<std::string, std::vector<double>>> series;
     for (const char* name : {"solver_time_max_s", "solver_time_total_s"}) {
-      if (const NumericColumn* c = store.find(name)) series.emplace_back(name, c->values);
+      if (const NumericColumn* c = store.Find(name)) series.emplace_back(name, c->values);
     }
     if (!series.empty()) {
       CdfCurves(dir, "solver_trials", "Per-trial solver times",

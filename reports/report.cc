@@ -73,8 +73,8 @@ std::string ShellQuote(const std::string& word) {
 }
 
 std::optional<Footprint> ComputeFootprint(const Store& store, double probability) {
-  const NumericColumn* lat = store.find("final_latitude_deg");
-  const NumericColumn* lon = store.find("final_longitude_deg");
+  const NumericColumn* lat = store.Find("final_latitude_deg");
+  const NumericColumn* lon = store.Find("final_longitude_deg");
   if (lat == nullptr || lon == nullptr) return std::nullopt;
   std::vector<double> la;
   std::vector<double> lo;
@@ -295,11 +295,11 @@ std::optional<SobolAnalysis> AnalyseSaltelli(const Store& store, double confiden
   }
   std::vector<std::string> outputs;
   for (const char* c : kConstraintNames) outputs.push_back(std::string("margin_") + c);
-  if (store.find("miss_distance_m") != nullptr) outputs.push_back("miss_distance_m");
+  if (store.Find("miss_distance_m") != nullptr) outputs.push_back("miss_distance_m");
   SobolOptions options;
   options.confidence = confidence;
   for (const std::string& name : outputs) {
-    const std::vector<double>& y = store.find(name)->values;
+    const std::vector<double>& y = store.Find(name)->values;
     SaltelliOutputs f;
     f.ab.assign(a.inputs.size(), {});
     SobolOutput out;
@@ -339,7 +339,7 @@ bool ConstraintHeld(const Store& store, const std::string& constraint, std::size
     }
     return true;
   }
-  const NumericColumn* margin = store.find("margin_" + constraint);
+  const NumericColumn* margin = store.Find("margin_" + constraint);
   if (margin == nullptr) throw ApiError("constraint_held: unknown constraint " + constraint);
   return margin->values[row] >= 0.0;  // false for NaN
 }
@@ -349,14 +349,14 @@ bool PercentileSupported(double percent, std::size_t count) {
   return n * percent / 100.0 >= 1.0 && n * (1.0 - percent / 100.0) >= 1.0;
 }
 
-const MetricSummary* Report::metric(const std::string& name) const {
+const MetricSummary* Report::Metric(const std::string& name) const {
   for (const MetricSummary& m : metrics) {
     if (m.name == name) return &m;
   }
   return nullptr;
 }
 
-const ConstraintResult* Report::constraint(const std::string& name) const {
+const ConstraintResult* Report::Constraint(const std::string& name) const {
   for (const ConstraintResult& c : constraints) {
     if (c.name == name) return &c;
   }
@@ -371,7 +371,7 @@ ConstraintResult EvaluateConstraint(const Store& store, const std::string& const
                                     double confidence, double target_probability) {
   ConstraintResult r;
   r.name = constraint;
-  r.limit = store.limit(constraint);
+  r.limit = store.Limit(constraint);
   r.trials = store.trials();
   for (std::size_t i = 0; i < store.trials(); ++i) {
     if (ConstraintHeld(store, constraint, i)) ++r.held;
@@ -412,7 +412,7 @@ Report BuildReport(const Store& store, const ReportOptions& options) {
   report.complete = store.complete;
   report.guidance = store.guidance;
   report.trials = store.trials();
-  report.failed = store.failed();
+  report.failed = store.Failed();
   report.metrics = Summaries(store.columns);
   report.inputs = Summaries(store.inputs);
   if (store.cycles) report.cycles = Summaries(store.cycles->numeric);
@@ -444,7 +444,7 @@ Report BuildReport(const Store& store, const ReportOptions& options) {
   // Worst trials per margin.
   for (const char* c : kConstraintNames) {
     const std::string name = std::string("margin_") + c;
-    const NumericColumn* margin = store.find(name);
+    const NumericColumn* margin = store.Find(name);
     std::vector<std::size_t> rows;
     for (std::size_t i = 0; i < store.trials(); ++i) {
       if (!std::isnan(margin->values[i])) rows.push_back(i);
@@ -465,7 +465,7 @@ Report BuildReport(const Store& store, const ReportOptions& options) {
   // Rank correlation of each margin with each input.
   for (const char* c : kConstraintNames) {
     const std::string name = std::string("margin_") + c;
-    const NumericColumn* margin = store.find(name);
+    const NumericColumn* margin = store.Find(name);
     for (const NumericColumn& input : store.inputs) {
       report.correlations.push_back({name, input.name, Spearman(margin->values, input.values)});
     }
@@ -473,10 +473,10 @@ Report BuildReport(const Store& store, const ReportOptions& options) {
 
   report.footprint = ComputeFootprint(store, 0.9973);
 
-  const NumericColumn* heat_bound = store.find("lift_up_margin_heat_rate");
-  const NumericColumn* range_bound = store.find("lift_up_range_margin_m");
-  const NumericColumn* heat = store.find("margin_heat_rate");
-  const NumericColumn* miss = store.find("miss_distance_m");
+  const NumericColumn* heat_bound = store.Find("lift_up_margin_heat_rate");
+  const NumericColumn* range_bound = store.Find("lift_up_range_margin_m");
+  const NumericColumn* heat = store.Find("margin_heat_rate");
+  const NumericColumn* miss = store.Find("miss_distance_m");
   if (heat_bound != nullptr && range_bound != nullptr && heat != nullptr && miss != nullptr) {
     Attainability a;
     for (std::size_t i = 0; i < store.trials(); ++i) {
@@ -526,7 +526,7 @@ Report BuildReport(const Store& store, const ReportOptions& options) {
     for (const char* c : kConstraintNames) outputs.push_back(std::string("margin_") + c);
     if (miss != nullptr) outputs.push_back("miss_distance_m");
     for (const std::string& name : outputs) {
-      const NumericColumn* y = store.find(name);
+      const NumericColumn* y = store.Find(name);
       report.sensitivity.push_back({name, StandardizedRegression(y->values, x, false),
                                     StandardizedRegression(y->values, x, true)});
     }
@@ -575,7 +575,7 @@ Report BuildReport(const Store& store, const ReportOptions& options) {
     }
     for (const char* c : kConstraintNames) keys.emplace_back(std::string("margin_") + c, 1.0);
     for (const auto& [metric, percent] : keys) {
-      const NumericColumn* column = store.find(metric);
+      const NumericColumn* column = store.Find(metric);
       Convergence::Series series;
       series.name = fmt::format("{} p{}", metric, percent);
       for (const std::size_t n : cv.trials) {

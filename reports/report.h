@@ -291,8 +291,8 @@ struct Report {
   // dispersions: block or it does not parse).
   std::vector<DispersionRow> dispersions;
 
-  const MetricSummary* metric(const std::string& name) const;
-  const ConstraintResult* constraint(const std::string& name) const;
+  const MetricSummary* Metric(const std::string& name) const;
+  const ConstraintResult* Constraint(const std::string& name) const;
 };
 
 // Computes the report. Throws InputError (field --confidence) when the

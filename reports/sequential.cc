@@ -83,7 +83,7 @@ SequentialCriterion::SequentialCriterion(std::string name, std::string constrain
   threshold_ = -std::log(alpha);
 }
 
-SequentialDecision SequentialCriterion::add(bool held) {
+SequentialDecision SequentialCriterion::Add(bool held) {
   // ln M_{n+1} - ln M_n: the mixture's predictive probability of the outcome
   // over p's.
   const double n = static_cast<double>(trials_);
@@ -127,7 +127,7 @@ bool SequentialStop::GateDecided() const {
   return all_hold;
 }
 
-std::string SequentialStop::verdict() const {
+std::string SequentialStop::Verdict() const {
   if (!decided_) return "undecided";
   for (const SequentialCriterion& c : criteria_) {
     if (c.decision() == SequentialDecision::fails) return "fails";
@@ -135,7 +135,7 @@ std::string SequentialStop::verdict() const {
   return "holds";
 }
 
-std::string SequentialStop::rule() const {
+std::string SequentialStop::Rule() const {
   std::string s =
       "beta-binomial mixture confidence sequence (Ville): stop when a criterion is decided to "
       "fail or all are decided to hold;";

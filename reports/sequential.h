@@ -71,7 +71,7 @@ class SequentialCriterion {
 
   // Adds one trial; once decided, further trials are counted but do not
   // change the decision. Returns the decision after this trial.
-  SequentialDecision add(bool held);
+  SequentialDecision Add(bool held);
 
   const std::string& name() const { return name_; }
   const std::string& constraint() const { return constraint_; }
@@ -116,9 +116,9 @@ class SequentialStop {
   // (heat_rate, dynamic_pressure, normal_load or all) held in it. Returns
   // true once the gate is decided (and from then on).
   template <class Held>
-  bool add(Held&& held) {
+  bool Add(Held&& held) {
     ++trials_;
-    for (SequentialCriterion& c : criteria_) c.add(held(c.constraint()));
+    for (SequentialCriterion& c : criteria_) c.Add(held(c.constraint()));
     if (!decided_ && GateDecided()) {
       decided_ = true;
       decided_at_ = trials_;
@@ -131,10 +131,10 @@ class SequentialStop {
   std::uint64_t decided_at() const { return decided_at_; }
   std::uint64_t trials() const { return trials_; }
   // "fails", "holds" or "undecided".
-  std::string verdict() const;
+  std::string Verdict() const;
   const std::vector<SequentialCriterion>& criteria() const { return criteria_; }
   // One line describing the rule, recorded in the store (stop_rule).
-  std::string rule() const;
+  std::string Rule() const;
 
  private:
   bool GateDecided() const;

@@ -221,19 +221,19 @@ CycleTable ReadCycles(const h5::Group& group, const std::string& path) {
 
 }  // namespace
 
-const NumericColumn* CycleTable::find(const std::string& name) const {
+const NumericColumn* CycleTable::Find(const std::string& name) const {
   for (const NumericColumn& c : numeric) {
     if (c.name == name) return &c;
   }
   return nullptr;
 }
 
-std::size_t Store::failed() const {
+std::size_t Store::Failed() const {
   return static_cast<std::size_t>(
       std::count_if(status.begin(), status.end(), [](std::int64_t s) { return s != 0; }));
 }
 
-const NumericColumn* Store::find(const std::string& name) const {
+const NumericColumn* Store::Find(const std::string& name) const {
   const std::string prefix = "inputs/";
   if (name.rfind(prefix, 0) == 0) {
     const std::string input = name.substr(prefix.size());
@@ -248,7 +248,7 @@ const NumericColumn* Store::find(const std::string& name) const {
   return nullptr;
 }
 
-double Store::limit(const std::string& constraint) const {
+double Store::Limit(const std::string& constraint) const {
   if (constraint == "heat_rate") return limit_heat_rate_W_m2;
   if (constraint == "dynamic_pressure") return limit_dynamic_pressure_Pa;
   if (constraint == "normal_load") return limit_normal_load_g;
@@ -400,15 +400,15 @@ Store ReadStoreUnguarded(const std::string& path, const ReadOptions& options) {
       if (std::string(required) != "failure_reason") required_numeric.emplace_back(required);
     }
     store.columns = ReadNumericColumns(trials, path, required_numeric);
-    const std::size_t rows = store.find("trial_index")->values.size();
+    const std::size_t rows = store.Find("trial_index")->values.size();
     for (const NumericColumn& c : store.columns) {
       if (c.values.size() != rows) {
         Bad(path, "/trials/" + c.name, fmt::format("{} rows, as /trials/trial_index has", rows));
       }
     }
-    store.trial_index = AsIntegers(store.find("trial_index")->values, path, "/trials/trial_index");
+    store.trial_index = AsIntegers(store.Find("trial_index")->values, path, "/trials/trial_index");
     ValidateTrialIndex(file, path, store);
-    store.status = AsIntegers(store.find("status")->values, path, "/trials/status");
+    store.status = AsIntegers(store.Find("status")->values, path, "/trials/status");
     {
       const h5::Dataset reasons = trials.OpenDataset("failure_reason");
       if (reasons.Rank() != 1) Bad(path, "/trials/failure_reason", "a 1-D string dataset");

@@ -67,7 +67,7 @@ struct CycleTable {
   std::vector<std::pair<std::string, std::vector<std::string>>> text;
 
   // The numeric column of that name, or nullptr.
-  const NumericColumn* find(const std::string& name) const;
+  const NumericColumn* Find(const std::string& name) const;
 };
 
 struct Store {
@@ -135,13 +135,13 @@ struct Store {
 
   std::size_t trials() const { return trial_index.size(); }
   // The number of rows whose status is not 0.
-  std::size_t failed() const;
+  std::size_t Failed() const;
   // The /trials column (or, for "inputs/<name>", the input) of that name, or
   // nullptr when the store has none.
-  const NumericColumn* find(const std::string& name) const;
+  const NumericColumn* Find(const std::string& name) const;
   // The limit of a constraint named as in kConstraintNames (NaN when the
   // store does not record it).
-  double limit(const std::string& constraint) const;
+  double Limit(const std::string& constraint) const;
 };
 
 struct ReadOptions {

@@ -564,7 +564,7 @@ TEST_F(Sequential, SaltelliCampaignStoresItsDesignAndReportsSobolIndices) {
   for (std::size_t row = 0; row < 6; ++row) {
     for (std::size_t i = 0; i < 3; ++i) {
       for (std::size_t k = 0; k < 3; ++k) {
-        const std::vector<double>& x = store.find("inputs/" + inputs[k])->values;
+        const std::vector<double>& x = store.Find("inputs/" + inputs[k])->values;
         EXPECT_EQ(x[row * 5 + 2 + i], x[row * 5 + (k == i ? 1 : 0)])
             << "row " << row << " A_B^(" << i << ") " << inputs[k];
       }

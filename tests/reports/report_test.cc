@@ -82,7 +82,7 @@ TEST_F(ReportFixture, EveryNumericTrialColumnIsSummarizedAsNumpyDoes) {
   std::size_t checked = 0;
   for (const std::string& c : ref_->cases()) {
     if (c.rfind("metric:", 0) != 0) continue;
-    const MetricSummary* m = report_->metric(c.substr(7));
+    const MetricSummary* m = report_->Metric(c.substr(7));
     ASSERT_NE(m, nullptr) << c;
     ExpectSummary(*m, *ref_, c);
     ++checked;
@@ -90,8 +90,8 @@ TEST_F(ReportFixture, EveryNumericTrialColumnIsSummarizedAsNumpyDoes) {
   // Every numeric column of the fixture (all but failure_reason and inputs).
   EXPECT_EQ(checked, report_->metrics.size());
   EXPECT_EQ(checked, 25u);
-  EXPECT_EQ(report_->metric("margin_heat_rate")->units, "1");
-  EXPECT_EQ(report_->metric("peak_heat_rate_W_m2")->units, "W/m^2");
+  EXPECT_EQ(report_->Metric("margin_heat_rate")->units, "1");
+  EXPECT_EQ(report_->Metric("peak_heat_rate_W_m2")->units, "W/m^2");
 }
 
 TEST_F(ReportFixture, InputsAndCyclesAreSummarized) {
@@ -118,8 +118,8 @@ TEST_F(ReportFixture, ConstraintsMatchScipyClopperPearson) {
     EXPECT_EQ(k.trials_needed, ref_->count(c, "trials_needed")) << c;
     EXPECT_EQ(k.additional_trials, ref_->count(c, "additional_trials")) << c;
   }
-  EXPECT_EQ(report_->constraint("heat_rate")->limit, 1.5e6);
-  EXPECT_TRUE(std::isnan(report_->constraint("all")->limit));
+  EXPECT_EQ(report_->Constraint("heat_rate")->limit, 1.5e6);
+  EXPECT_TRUE(std::isnan(report_->Constraint("all")->limit));
 }
 
 TEST_F(ReportFixture, FailedTrialsCountAsNotHeldEvenWithPositiveMargins) {
@@ -128,7 +128,7 @@ TEST_F(ReportFixture, FailedTrialsCountAsNotHeldEvenWithPositiveMargins) {
   std::size_t row = 205;
   ASSERT_EQ(store_->trial_index[row], 205);
   ASSERT_EQ(store_->status[row], 2);
-  ASSERT_GE(store_->find("margin_normal_load")->values[row], 0.0);
+  ASSERT_GE(store_->Find("margin_normal_load")->values[row], 0.0);
   EXPECT_FALSE(ConstraintHeld(*store_, "normal_load", row));
   EXPECT_FALSE(ConstraintHeld(*store_, "all", row));
 }
@@ -263,11 +263,11 @@ TEST_F(ReportFixture, ConvergenceEndsAtTheFullCampaignsEstimates) {
   const Convergence::Series& miss = cv.percentiles.front();
   EXPECT_EQ(miss.name, "miss_distance_m p50");
   EXPECT_DOUBLE_EQ(miss.value.back(),
-                   report_->metric("miss_distance_m")->summary.percentiles[2].value);
+                   report_->Metric("miss_distance_m")->summary.percentiles[2].value);
 }
 
 TEST_F(ReportFixture, WorstTrialsByMissAreTheLargestMisses) {
-  const NumericColumn* miss = store_->find("miss_distance_m");
+  const NumericColumn* miss = store_->Find("miss_distance_m");
   std::vector<double> v;
   for (const double x : miss->values) {
     if (!std::isnan(x)) v.push_back(x);
@@ -357,7 +357,7 @@ TEST_F(ReportFixture, CsvRoundTripsEveryValue) {
     const std::vector<std::string> cells = FixtureTable::Split(line);
     ASSERT_EQ(cells.size(), names.size());
     for (std::size_t c = 3; c < names.size(); ++c) {
-      const double expected = store_->find(names[c])->values[rows];
+      const double expected = store_->Find(names[c])->values[rows];
       const double got = std::strtod(cells[c].c_str(), nullptr);
       if (std::isnan(expected)) {
         EXPECT_EQ(cells[c], "nan");
@@ -415,10 +415,10 @@ TEST(Report, EmptyStoreGivesAReportWithoutNumbers) {
   const Store store = ReadStore(dir / "empty.h5");
   const Report r = BuildReport(store);
   EXPECT_EQ(r.trials, 0u);
-  EXPECT_EQ(r.constraint("all")->held, 0u);
-  EXPECT_TRUE(std::isnan(r.constraint("all")->probability));
-  EXPECT_FALSE(r.constraint("all")->demonstrated);
-  EXPECT_EQ(r.constraint("all")->additional_trials, r.constraint("all")->trials_needed);
+  EXPECT_EQ(r.Constraint("all")->held, 0u);
+  EXPECT_TRUE(std::isnan(r.Constraint("all")->probability));
+  EXPECT_FALSE(r.Constraint("all")->demonstrated);
+  EXPECT_EQ(r.Constraint("all")->additional_trials, r.Constraint("all")->trials_needed);
   EXPECT_FALSE(r.footprint.has_value());
   const nlohmann::json j = ReportJson(r);
   EXPECT_TRUE(j["constraints"]["all"]["probability"].is_null());

@@ -36,7 +36,7 @@ TEST(MixtureMartingale, IncrementalEvidenceEqualsClosedForm) {
   SequentialCriterion c("c", "heat_rate", 0.97, 0.05);
   std::mt19937_64 rng(7);
   std::bernoulli_distribution trial(0.96);
-  for (int i = 0; i < 500; ++i) c.add(trial(rng));
+  for (int i = 0; i < 500; ++i) c.Add(trial(rng));
   EXPECT_NEAR(c.log_evidence(),
               LogMixtureMartingale(c.held(), c.trials(), 0.97, c.prior_a(), c.prior_b()), 1e-9);
 }
@@ -57,7 +57,7 @@ Rates RealizedRates(double p, double target, double alpha, int sequences, int ho
   for (int s = 0; s < sequences; ++s) {
     SequentialCriterion c("c", "all", target, alpha);
     for (int i = 0; i < horizon && c.decision() == SequentialDecision::undecided; ++i) {
-      c.add(trial(rng));
+      c.Add(trial(rng));
     }
     holds += c.decision() == SequentialDecision::holds ? 1 : 0;
     fails += c.decision() == SequentialDecision::fails ? 1 : 0;
@@ -114,7 +114,7 @@ TEST(SequentialCriterion, ClearViolationStopsWithinAFewTrials) {
   std::bernoulli_distribution trial(0.5);
   for (int s = 0; s < 1000; ++s) {
     SequentialCriterion c("c", "heat_rate", 0.9973, 0.05);
-    while (c.decision() == SequentialDecision::undecided) c.add(trial(rng));
+    while (c.decision() == SequentialDecision::undecided) c.Add(trial(rng));
     EXPECT_EQ(c.decision(), SequentialDecision::fails);
     EXPECT_LE(c.decided_at(), 20u);
   }
@@ -138,7 +138,7 @@ TEST(SequentialCriterion, CleanCampaignDemonstratesWhereTheClosedFormSays) {
     }
   }
   SequentialCriterion c("c", "heat_rate", t, 0.05);
-  while (c.decision() == SequentialDecision::undecided) c.add(true);
+  while (c.decision() == SequentialDecision::undecided) c.Add(true);
   EXPECT_EQ(c.decision(), SequentialDecision::holds);
   EXPECT_EQ(c.decided_at(), expected);
   EXPECT_EQ(expected, 1122u);  // the figure sequential.h quotes
@@ -161,19 +161,19 @@ TEST(SequentialStop, GateIsDecidedByAFailureOrByEveryCriterionHolding) {
     SequentialStop stop(criteria);
     EXPECT_EQ(stop.criteria().size(), 2u);
     // Heat rate always breaks: the gate fails as soon as that is decided.
-    while (!stop.add([](const std::string& c) { return c != "heat_rate"; })) {
+    while (!stop.Add([](const std::string& c) { return c != "heat_rate"; })) {
     }
-    EXPECT_EQ(stop.verdict(), "fails");
+    EXPECT_EQ(stop.Verdict(), "fails");
     EXPECT_EQ(stop.criteria()[0].decision(), SequentialDecision::fails);
     EXPECT_LE(stop.decided_at(), 5u);
   }
   {
     SequentialStop stop(criteria);
-    while (!stop.add([](const std::string&) { return true; })) {
+    while (!stop.Add([](const std::string&) { return true; })) {
     }
-    EXPECT_EQ(stop.verdict(), "holds");
+    EXPECT_EQ(stop.Verdict(), "holds");
     EXPECT_EQ(stop.decided_at(), stop.criteria()[0].decided_at());
-    EXPECT_NE(stop.rule().find("Beta("), std::string::npos);
+    EXPECT_NE(stop.Rule().find("Beta("), std::string::npos);
   }
   EXPECT_THROW(SequentialStop(ParseCriteria("criteria:\n  - metric: miss_distance_m\n"
                                             "    statistic: max\n    at_most: 1\n",

@@ -38,27 +38,27 @@ TEST(StoreReader, LoadsEverySchemaPart) {
   options.trajectories = true;
   const Store s = ReadStore(dir / "c.h5", options);
   EXPECT_EQ(s.trials(), 400u);
-  EXPECT_EQ(s.failed(), 7u);
+  EXPECT_EQ(s.Failed(), 7u);
   EXPECT_EQ(s.corridor_version, "0.1.0-fixture");
   EXPECT_EQ(s.seed, 20261212);
   EXPECT_EQ(s.trials_planned, 400);
   EXPECT_EQ(s.guidance, "online");
   ASSERT_TRUE(s.complete.has_value());
   EXPECT_TRUE(*s.complete);
-  EXPECT_EQ(s.limit("heat_rate"), 1.5e6);
-  EXPECT_EQ(s.limit("dynamic_pressure"), 18000.0);
-  EXPECT_EQ(s.limit("normal_load"), 2.5);
+  EXPECT_EQ(s.Limit("heat_rate"), 1.5e6);
+  EXPECT_EQ(s.Limit("dynamic_pressure"), 18000.0);
+  EXPECT_EQ(s.Limit("normal_load"), 2.5);
   EXPECT_EQ(s.target_latitude_deg, 35.0);
   EXPECT_EQ(s.target_longitude_deg, 100.0);
   EXPECT_EQ(s.inputs.size(), 4u);
-  ASSERT_NE(s.find("inputs/density"), nullptr);
-  EXPECT_EQ(s.find("inputs/density")->values.size(), 400u);
-  ASSERT_NE(s.find("solver_calls"), nullptr);  // int32 read as double
-  EXPECT_EQ(s.find("solver_calls")->units, "");
-  EXPECT_EQ(s.find("miss_distance_m")->units, "m");
+  ASSERT_NE(s.Find("inputs/density"), nullptr);
+  EXPECT_EQ(s.Find("inputs/density")->values.size(), 400u);
+  ASSERT_NE(s.Find("solver_calls"), nullptr);  // int32 read as double
+  EXPECT_EQ(s.Find("solver_calls")->units, "");
+  EXPECT_EQ(s.Find("miss_distance_m")->units, "m");
   ASSERT_TRUE(s.cycles.has_value());
   EXPECT_EQ(s.cycles->rows, 360u);
-  ASSERT_NE(s.cycles->find("tracking_solve_s"), nullptr);
+  ASSERT_NE(s.cycles->Find("tracking_solve_s"), nullptr);
   EXPECT_EQ(s.cycles->text.size(), 2u);
   EXPECT_EQ(s.trajectory_trials.size(), 20u);
   ASSERT_EQ(s.trajectories.size(), 20u);
@@ -132,9 +132,9 @@ TEST(StoreReader, OptionalPartsMayBeAbsent) {
   const Store s = ReadStore(dir / "c.h5");
   EXPECT_FALSE(s.cycles.has_value());
   EXPECT_TRUE(s.trajectory_trials.empty());
-  EXPECT_EQ(s.find("miss_distance_m"), nullptr);
+  EXPECT_EQ(s.Find("miss_distance_m"), nullptr);
   EXPECT_EQ(s.inputs.size(), 3u);
-  EXPECT_TRUE(std::isnan(s.limit("heat_rate")));
+  EXPECT_TRUE(std::isnan(s.Limit("heat_rate")));
   EXPECT_TRUE(std::isnan(s.target_latitude_deg));
   EXPECT_FALSE(s.complete.has_value());
 }
