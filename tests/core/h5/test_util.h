@@ -1,6 +1,7 @@
 #pragma once
-// Helpers shared by the core/h5 tests: a unique temporary directory per test
-// and access to an independent reader (h5py under Debian's /usr/bin/python3).
+// Helpers shared by the core/h5 tests: a unique temporary directory per test,
+// the h5::Error a call throws, and access to an independent reader (h5py under Debian's
+// /usr/bin/python3).
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,6 +12,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+#include "core/h5/error.h"
 
 namespace corridor::h5::testing {
 
@@ -56,6 +59,22 @@ inline int RunPython(const TempDir& dir, const std::string& script, const std::s
   }
   const std::string command = "/usr/bin/python3 '" + script_path + "' '" + argument + "'";
   return std::system(command.c_str());
+}
+
+// Runs `body` and returns the h5::Error it throws; fails the test when it
+// throws nothing or something else.
+template <class Body>
+Error CatchError(Body body) {
+  try {
+    body();
+  } catch (const Error& e) {
+    return e;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected h5::Error, got: " << e.what();
+    return Error("", "", "", "", "");
+  }
+  ADD_FAILURE() << "expected h5::Error, nothing thrown";
+  return Error("", "", "", "", "");
 }
 
 }  // namespace corridor::h5::testing
