@@ -12,6 +12,7 @@ corridor_add_test_dir(test_dispersions tests/dispersions corridor_dispersions)
 corridor_add_test_dir(test_montecarlo tests/montecarlo corridor_montecarlo)
 corridor_add_test_dir(test_reports tests/reports corridor_reports)
 corridor_add_test_dir(test_cli tests/cli corridor_core corridor_reports nlohmann_json::nlohmann_json)
+corridor_add_test_dir(test_include_corridor tests/include/corridor Corridor::guidance_plugin)
 
 # Guidance plug-ins for the tests of core/guidance/plugin_law.cc: a working
 # one (C++, through the shim) and two broken ones (C), built into
