@@ -12,6 +12,7 @@
 #include "core/common/config_node.h"
 #include "core/common/error.h"
 #include "reports/confidence.h"
+#include "reports/html.h"
 #include "reports/report.h"
 #include "reports/statistics.h"
 
@@ -193,11 +194,11 @@ std::vector<CriterionResult> EvaluateCriteria(const Criteria& criteria, const St
       if (c.metric.rfind(cycles_prefix, 0) == 0) {
         if (store.cycles) {
           if (const NumericColumn* col =
-                  store.cycles->find(c.metric.substr(cycles_prefix.size()))) {
+                  store.cycles->Find(c.metric.substr(cycles_prefix.size()))) {
             values = &col->values;
           }
         }
-      } else if (const NumericColumn* col = store.find(c.metric)) {
+      } else if (const NumericColumn* col = store.Find(c.metric)) {
         values = &col->values;
       }
       if (values == nullptr) {
@@ -232,34 +233,13 @@ std::vector<CriterionResult> EvaluateCriteria(const Criteria& criteria, const St
 }
 
 std::string XmlEscape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        // XML 1.0 forbids most control characters; keep tab, CR and LF.
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') {
-          out += ' ';
-        } else {
-          out += c;
-        }
-    }
+  // XML 1.0 forbids most control characters; keep tab, CR and LF. The
+  // entities are those of HTML, which XML reads alike.
+  std::string allowed = text;
+  for (char& c : allowed) {
+    if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') c = ' ';
   }
-  return out;
+  return HtmlEscape(allowed);
 }
 
 void WriteJunit(std::ostream& out, const Criteria& criteria, const Store& store,
@@ -285,7 +265,7 @@ void WriteJunit(std::ostream& out, const Criteria& criteria, const Store& store,
       << "      <property name=\"store\" value=\"" << XmlEscape(store.path) << "\"/>\n"
       << "      <property name=\"criteria\" value=\"" << XmlEscape(criteria.source) << "\"/>\n"
       << "      <property name=\"trials\" value=\"" << store.trials() << "\"/>\n"
-      << "      <property name=\"failed_trials\" value=\"" << store.failed() << "\"/>\n"
+      << "      <property name=\"failed_trials\" value=\"" << store.Failed() << "\"/>\n"
       << "    </properties>\n";
   for (const CriterionResult& r : results) {
     const std::string what = r.criterion.kind == Criterion::Kind::kProbability

@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <limits>
 
+#include "core/common/enum_names.h"
 #include "core/common/error.h"
 #include "core/plant/plant.h"
+#include "core/scp/settings_ranges.h"
 #include "core/scp/units.h"
 #include "core/solver/cbf.h"
 #include "core/solver/problem_builder.h"
@@ -167,14 +169,7 @@ class Transcription {
       for (const auto& [col, c] : terms) e.Add(col, c);
       b.AddInequality(e);
     };
-    const double sigma_max = problem_.limits.bank_max_deg * kDegToRad;
-    const double rate_max = problem_.limits.bank_rate_max_deg_s * kDegToRad * s_.time_s();
-    const double r_min = s_.RadiusFromAltitude(settings_.altitude_min_m);
-    const double r_max = s_.RadiusFromAltitude(settings_.altitude_max_m);
-    const double v_min = s_.SpeedToScaled(settings_.speed_min_m_s);
-    const double v_max = s_.SpeedToScaled(settings_.speed_max_m_s);
-    const double g_min = settings_.flight_path_min_deg * kDegToRad;
-    const double g_max = settings_.flight_path_max_deg * kDegToRad;
+    const detail::NodeBounds bounds = detail::NodeBoundsOf(problem_, settings_, s_);
     const bool box_trust = !line_search;
     for (int i = 0; i < nodes_; ++i) {
       const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
@@ -182,17 +177,9 @@ class Transcription {
       AddPathLimits(b, v, i, path_[static_cast<std::size_t>(i)], xk, limits_,
                     elastic_ ? path_elastic_ + i : -1);
       if (elastic_) le({{path_elastic_ + i, -1.0}}, 0.0);
-      le({{v.state(i, models::kSigma), 1.0}}, sigma_max);
-      le({{v.state(i, models::kSigma), -1.0}}, sigma_max);
-      le({{v.bank_rate(i), 1.0}}, rate_max);
-      le({{v.bank_rate(i), -1.0}}, rate_max);
-      // State bounds (5.43).
-      le({{v.state(i, models::kR), 1.0}}, r_max);
-      le({{v.state(i, models::kR), -1.0}}, -r_min);
-      le({{v.state(i, models::kV), 1.0}}, v_max);
-      le({{v.state(i, models::kV), -1.0}}, -v_min);
-      le({{v.state(i, models::kGamma), 1.0}}, g_max);
-      le({{v.state(i, models::kGamma), -1.0}}, -g_min);
+      // Bank limits and the state bounds (5.43).
+      detail::AddBankAndRadiusBounds(b, v, i, bounds);
+      detail::AddSpeedAndFlightPathBounds(b, v, i, bounds);
       if (box_trust) {  // (5.46) componentwise
         for (int j = 0; j < 7; ++j) {
           le({{v.state(i, j), 1.0}}, xk[j] + delta[j]);
@@ -337,44 +324,33 @@ class Transcription {
   // The nonlinear objective in the SOCP's dimensionless units (5.71, 5.84),
   // without the virtual-control penalty (MeritTerms).
   double Objective(const Iterate& z) const {
-    double j = 0.0;
-    switch (settings_.objective) {
-      case Objective::kMinFinalSpeed:
-        j = z.x.back()[models::kV];
-        break;
-      case Objective::kMaxFinalSpeed:
-        j = -z.x.back()[models::kV];
-        break;
-      case Objective::kMinHeatLoad:
-        j = HeatLoadSeedUnits(z) * kHeatObjectiveScale;
-        break;
-    }
+    const double j = settings_.objective == Objective::kMinHeatLoad
+                         ? HeatLoadSeedUnits(z) * kHeatObjectiveScale
+                         : FinalSpeedObjective(z);
     return j + ObjectiveExtras(z);
+  }
+
+  // The final-speed objectives (+-V_N), linear in the state and so their own
+  // linearization.
+  double FinalSpeedObjective(const Iterate& z) const {
+    return settings_.objective == Objective::kMaxFinalSpeed ? -z.x.back()[models::kV]
+                                                            : z.x.back()[models::kV];
   }
 
   // The subproblem's linearized objective (5.80) about the reference of the
   // last Build(), without the virtual-control penalty and the proximal term.
   double LinearizedObjective(const Iterate& z) const {
+    if (settings_.objective != Objective::kMinHeatLoad)
+      return FinalSpeedObjective(z) + ObjectiveExtras(z);
     double j = 0.0;
-    switch (settings_.objective) {
-      case Objective::kMinFinalSpeed:
-        j = z.x.back()[models::kV];
-        break;
-      case Objective::kMaxFinalSpeed:
-        j = -z.x.back()[models::kV];
-        break;
-      case Objective::kMinHeatLoad:
-        for (int i = 0; i < nodes_; ++i) {
-          const auto k = static_cast<std::size_t>(i);
-          const double w = (i == 0 || i == n_ ? 0.5 : 1.0) * dt_ * kHeatObjectiveScale / 1e3;
-          const models::PathValues& p = path_[k];
-          j += w * (p.heat_rate_W_m2 +
-                    p.heat_rate_gradient[models::kR] *
-                        (z.x[k][models::kR] - path_point_[k][models::kR]) +
-                    p.heat_rate_gradient[models::kV] *
-                        (z.x[k][models::kV] - path_point_[k][models::kV]));
-        }
-        break;
+    for (int i = 0; i < nodes_; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const double w = (i == 0 || i == n_ ? 0.5 : 1.0) * dt_ * kHeatObjectiveScale / 1e3;
+      const models::PathValues& p = path_[k];
+      j += w *
+           (p.heat_rate_W_m2 +
+            p.heat_rate_gradient[models::kR] * (z.x[k][models::kR] - path_point_[k][models::kR]) +
+            p.heat_rate_gradient[models::kV] * (z.x[k][models::kV] - path_point_[k][models::kV]));
     }
     return j + ObjectiveExtras(z);
   }
@@ -527,84 +503,50 @@ bool UsableSolution(const socp::Result& r) {
          r.dual_residual <= 1e-6 && r.relative_gap <= 1e-3;
 }
 
-const char* ToString(Objective objective) {
-  switch (objective) {
-    case Objective::kMinFinalSpeed:
-      return "min-final-speed";
-    case Objective::kMaxFinalSpeed:
-      return "max-final-speed";
-    case Objective::kMinHeatLoad:
-      return "min-heat-load";
-  }
-  return "unknown";
-}
+namespace {
 
-const char* ToString(Algorithm algorithm) {
-  switch (algorithm) {
-    case Algorithm::kBasic:
-      return "basic";
-    case Algorithm::kLineSearch:
-      return "line-search";
-    case Algorithm::kTrustRegion:
-      return "trust-region";
-  }
-  return "unknown";
-}
+constexpr EnumName<Objective> kObjectiveNames[] = {{Objective::kMinFinalSpeed, "min-final-speed"},
+                                                   {Objective::kMaxFinalSpeed, "max-final-speed"},
+                                                   {Objective::kMinHeatLoad, "min-heat-load"}};
+constexpr EnumName<Algorithm> kAlgorithmNames[] = {{Algorithm::kBasic, "basic"},
+                                                   {Algorithm::kLineSearch, "line-search"},
+                                                   {Algorithm::kTrustRegion, "trust-region"}};
+constexpr EnumName<ScpStatus> kStatusNames[] = {
+    {ScpStatus::kConverged, "converged"},
+    {ScpStatus::kMaxIterations, "max_iterations"},
+    {ScpStatus::kSolverFailure, "solver_failure"},
+    {ScpStatus::kLineSearchFailure, "line_search_failure"}};
+constexpr EnumName<Method> kMethodNames[] = {{Method::kCorridor, "corridor"},
+                                             {Method::kSeed, "seed"}};
+constexpr EnumName<InitialGuessKind> kInitialGuessNames[] = {
+    {InitialGuessKind::kRampGrid, "ramp-grid"},
+    {InitialGuessKind::kConstantControl, "constant-control"}};
 
-const char* ToString(ScpStatus status) {
-  switch (status) {
-    case ScpStatus::kConverged:
-      return "converged";
-    case ScpStatus::kMaxIterations:
-      return "max_iterations";
-    case ScpStatus::kSolverFailure:
-      return "solver_failure";
-    case ScpStatus::kLineSearchFailure:
-      return "line_search_failure";
-  }
-  return "unknown";
-}
+}  // namespace
+
+const char* ToString(Objective objective) { return NameIn(kObjectiveNames, objective); }
+const char* ToString(Algorithm algorithm) { return NameIn(kAlgorithmNames, algorithm); }
+const char* ToString(ScpStatus status) { return NameIn(kStatusNames, status); }
+const char* ToString(Method method) { return NameIn(kMethodNames, method); }
+const char* ToString(InitialGuessKind kind) { return NameIn(kInitialGuessNames, kind); }
 
 Objective ParseObjective(const std::string& name, const std::string& source,
                          const std::string& field) {
-  for (Objective o :
-       {Objective::kMinFinalSpeed, Objective::kMaxFinalSpeed, Objective::kMinHeatLoad}) {
-    if (name == ToString(o)) return o;
-  }
-  throw InputError(
-      source, 0, field,
-      fmt::format("expected min-final-speed, max-final-speed or min-heat-load, found '{}'", name));
+  return ValueNamedIn(kObjectiveNames, name, source, field);
 }
 
 Algorithm ParseAlgorithm(const std::string& name, const std::string& source,
                          const std::string& field) {
-  for (Algorithm a : {Algorithm::kBasic, Algorithm::kLineSearch, Algorithm::kTrustRegion}) {
-    if (name == ToString(a)) return a;
-  }
-  throw InputError(source, 0, field,
-                   fmt::format("expected basic, line-search or trust-region, found '{}'", name));
+  return ValueNamedIn(kAlgorithmNames, name, source, field);
 }
-
-const char* ToString(Method method) { return method == Method::kSeed ? "seed" : "corridor"; }
 
 Method ParseMethod(const std::string& name, const std::string& source, const std::string& field) {
-  for (Method m : {Method::kCorridor, Method::kSeed}) {
-    if (name == ToString(m)) return m;
-  }
-  throw InputError(source, 0, field, fmt::format("expected corridor or seed, found '{}'", name));
-}
-
-const char* ToString(InitialGuessKind kind) {
-  return kind == InitialGuessKind::kConstantControl ? "constant-control" : "ramp-grid";
+  return ValueNamedIn(kMethodNames, name, source, field);
 }
 
 InitialGuessKind ParseInitialGuessKind(const std::string& name, const std::string& source,
                                        const std::string& field) {
-  for (InitialGuessKind k : {InitialGuessKind::kRampGrid, InitialGuessKind::kConstantControl}) {
-    if (name == ToString(k)) return k;
-  }
-  throw InputError(source, 0, field,
-                   fmt::format("expected ramp-grid or constant-control, found '{}'", name));
+  return ValueNamedIn(kInitialGuessNames, name, source, field);
 }
 
 void ApplySeedMethod(ScpSettings& s) {
@@ -699,40 +641,62 @@ StateVectorSi ScpSettings::Tolerance() const {
   return {200.0, 0.1, 0.1, 1.0, 0.1, 0.1, 1.0};
 }
 
+namespace {
+
+constexpr ScpRealSetting kRealSettings[] = {
+    {"slack_weight", &ScpSettings::slack_weight, 1e-12, 1e12},
+    {"merit_dynamics_weight", &ScpSettings::merit_dynamics_weight, 1e-12, 1e12},
+    {"merit_path_weight", &ScpSettings::merit_path_weight, 1e-12, 1e12},
+    {"merit_terminal_weight", &ScpSettings::merit_terminal_weight, 0.0, 1e12},
+    {"control_regularization", &ScpSettings::control_regularization, 0.0, 1e6},
+    {"proximal_weight", &ScpSettings::proximal_weight, 0.0, 1e6},
+    {"proximal_decay", &ScpSettings::proximal_decay, kProximalDecayMin, 1.0},
+    {"goldstein_parameter", &ScpSettings::goldstein_parameter, 1e-6, 0.499999},
+    {"contraction", &ScpSettings::contraction, 1e-3, 0.999},
+    {"virtual_control_weight", &ScpSettings::virtual_control_weight, 1e-12, 1e12},
+    {"acceptance_ratio", &ScpSettings::acceptance_ratio, 1e-6, 0.999999},
+    {"trust_region_growth", &ScpSettings::trust_region_growth, 1.000001, 100.0},
+    {"trust_region_shrink", &ScpSettings::trust_region_shrink, 1e-6, 0.999999},
+    {"initial_guess_bank_rate_deg_s", &ScpSettings::initial_guess_bank_rate_deg_s, -90.0, 90.0},
+};
+
+constexpr ScpIntegerSetting kIntegerSettings[] = {
+    {"nodes", &ScpSettings::intervals, 4, 5000},
+    {"max_iterations", &ScpSettings::max_iterations, 1, 1000},
+    {"max_line_search_steps", &ScpSettings::max_line_search_steps, 1, 100},
+};
+
+// The per-state settings and the names of their entries.
+constexpr const char* kPerStateNames[7] = {"altitude_m", "longitude_deg",   "latitude_deg",
+                                           "speed_m_s",  "flight_path_deg", "heading_deg",
+                                           "bank_deg"};
+
+bool InPerStateRange(const StateVectorSi& v) {
+  return std::all_of(v.begin(), v.end(),
+                     [](double x) { return x >= kPerStateSettingMin && x <= kPerStateSettingMax; });
+}
+
+}  // namespace
+
+std::span<const ScpRealSetting> ScpRealSettings() { return kRealSettings; }
+std::span<const ScpIntegerSetting> ScpIntegerSettings() { return kIntegerSettings; }
+
 void ScpSettings::Validate() const {
   auto fail = [](const std::string& what) { throw ApiError("ScpSettings: " + what); };
-  if (intervals < 4 || intervals > 5000) fail("intervals must be in [4, 5000]");
-  if (max_iterations < 1 || max_iterations > 1000) fail("max_iterations must be in [1, 1000]");
-  for (int j = 0; j < 7; ++j) {
-    if (!(trust_region[static_cast<std::size_t>(j)] > 0.0))
-      fail("trust_region entries must be positive");
-    if (!(initial_trust_region[static_cast<std::size_t>(j)] > 0.0)) {
-      fail("initial_trust_region entries must be positive");
-    }
-    if (!(Tolerance()[static_cast<std::size_t>(j)] > 0.0))
-      fail("tolerance entries must be positive");
+  for (const ScpIntegerSetting& d : kIntegerSettings) {
+    const int v = this->*d.member;
+    if (v < d.min || v > d.max) fail(fmt::format("{} must be in [{}, {}]", d.key, d.min, d.max));
   }
-  if (!(slack_weight > 0.0)) fail("slack_weight must be positive");
-  if (!(control_regularization >= 0.0)) fail("control_regularization must be >= 0");
-  if (!(proximal_weight >= 0.0)) fail("proximal_weight must be >= 0");
-  if (!(proximal_decay >= kProximalDecayMin && proximal_decay <= 1.0))
-    fail(fmt::format("proximal_decay must be in [{:g}, 1]", kProximalDecayMin));
-  if (!(merit_terminal_weight >= 0.0 && merit_terminal_weight <= 1e12))
-    fail("merit_terminal_weight must be in [0, 1e12]");
-  if (!(merit_dynamics_weight > 0.0) || !(merit_path_weight > 0.0))
-    fail("merit weights must be positive");
-  if (!(goldstein_parameter > 0.0 && goldstein_parameter < 0.5))
-    fail("goldstein_parameter must be in (0, 0.5)");
-  if (!(contraction > 0.0 && contraction < 1.0)) fail("contraction must be in (0, 1)");
-  if (max_line_search_steps < 1) fail("max_line_search_steps must be >= 1");
-  if (!(std::abs(initial_guess_bank_rate_deg_s) <= 90.0))
-    fail("initial_guess_bank_rate_deg_s must be within +-90");
-  if (!(virtual_control_weight > 0.0)) fail("virtual_control_weight must be positive");
-  if (!(acceptance_ratio > 0.0 && acceptance_ratio < 1.0))
-    fail("acceptance_ratio must be in (0, 1)");
-  if (!(trust_region_growth > 1.0)) fail("trust_region_growth must be > 1");
-  if (!(trust_region_shrink > 0.0 && trust_region_shrink < 1.0))
-    fail("trust_region_shrink must be in (0, 1)");
+  for (const ScpRealSetting& d : kRealSettings) {
+    const double v = this->*d.member;
+    if (!(v >= d.min && v <= d.max))
+      fail(fmt::format("{} must be in [{:g}, {:g}]", d.key, d.min, d.max));
+  }
+  const std::string per_state =
+      fmt::format(" entries must be in [{:g}, {:g}]", kPerStateSettingMin, kPerStateSettingMax);
+  if (!InPerStateRange(trust_region)) fail("trust_region" + per_state);
+  if (!InPerStateRange(initial_trust_region)) fail("initial_trust_region" + per_state);
+  if (!InPerStateRange(Tolerance())) fail("tolerance" + per_state);
   if (!(altitude_max_m > altitude_min_m)) fail("altitude_max_m must exceed altitude_min_m");
   if (!(speed_max_m_s > speed_min_m_s && speed_min_m_s > 0.0))
     fail("speed bounds must satisfy 0 < min < max");
@@ -742,35 +706,21 @@ void ScpSettings::Validate() const {
 }
 
 ScpSettings ParseScpSettings(const ConfigNode& node) {
-  node.ExpectOnly({"method",
-                   "objective",
-                   "algorithm",
-                   "nodes",
-                   "discretization",
-                   "max_iterations",
-                   "trust_region",
-                   "initial_trust_region",
-                   "tolerance",
-                   "slack_weight",
-                   "merit_dynamics_weight",
-                   "merit_path_weight",
-                   "control_regularization",
-                   "proximal_weight",
-                   "proximal_decay",
-                   "step_acceleration",
-                   "goldstein_parameter",
-                   "contraction",
-                   "max_line_search_steps",
-                   "virtual_control_weight",
-                   "acceptance_ratio",
-                   "trust_region_growth",
-                   "trust_region_shrink",
-                   "initial_guess_bank_deg",
-                   "initial_guess",
-                   "initial_guess_bank_rate_deg_s",
-                   "terminal_continuation",
-                   "infeasibility_retries",
-                   "merit_terminal_weight"});
+  std::vector<std::string> keys = {"method",
+                                   "objective",
+                                   "algorithm",
+                                   "discretization",
+                                   "trust_region",
+                                   "initial_trust_region",
+                                   "tolerance",
+                                   "step_acceleration",
+                                   "initial_guess_bank_deg",
+                                   "initial_guess",
+                                   "terminal_continuation",
+                                   "infeasibility_retries"};
+  for (const ScpIntegerSetting& d : kIntegerSettings) keys.emplace_back(d.key);
+  for (const ScpRealSetting& d : kRealSettings) keys.emplace_back(d.key);
+  node.ExpectOnly(keys);
   ScpSettings s;
   if (node.Has("method") &&
       ParseMethod(node.GetString("method"), node.source(), "optimizer.method") == Method::kSeed) {
@@ -782,20 +732,25 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
   if (node.Has("algorithm")) {
     s.algorithm = ParseAlgorithm(node.GetString("algorithm"), node.source(), "optimizer.algorithm");
   }
-  s.intervals = static_cast<int>(node.GetIntIn("nodes", 4, 5000, s.intervals));
   if (node.Has("discretization")) {
     s.discretization = ParseDiscretization(node.GetString("discretization"), node.source(),
                                            "optimizer.discretization");
   }
-  s.max_iterations = static_cast<int>(node.GetIntIn("max_iterations", 1, 1000, s.max_iterations));
+  for (const ScpIntegerSetting& d : kIntegerSettings) {
+    s.*d.member = static_cast<int>(node.GetIntIn(d.key, d.min, d.max, s.*d.member));
+  }
+  for (const ScpRealSetting& d : kRealSettings) {
+    s.*d.member = node.GetDoubleIn(d.key, d.min, d.max, s.*d.member);
+  }
   auto read7 = [&](const char* key, StateVectorSi& out) {
     if (!node.Has(key)) return;
     const ConfigNode child = node.Child(key);
-    child.ExpectOnly({"altitude_m", "longitude_deg", "latitude_deg", "speed_m_s", "flight_path_deg",
-                      "heading_deg", "bank_deg"});
-    const char* names[7] = {"altitude_m",      "longitude_deg", "latitude_deg", "speed_m_s",
-                            "flight_path_deg", "heading_deg",   "bank_deg"};
-    for (std::size_t j = 0; j < 7; ++j) out[j] = child.GetDoubleIn(names[j], 1e-9, 1e9, out[j]);
+    child.ExpectOnly(
+        std::vector<std::string>(std::begin(kPerStateNames), std::end(kPerStateNames)));
+    for (std::size_t j = 0; j < 7; ++j) {
+      out[j] =
+          child.GetDoubleIn(kPerStateNames[j], kPerStateSettingMin, kPerStateSettingMax, out[j]);
+    }
   };
   read7("trust_region", s.trust_region);
   read7("initial_trust_region", s.initial_trust_region);
@@ -804,27 +759,7 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
     read7("tolerance", t);
     s.tolerance = t;
   }
-  s.slack_weight = node.GetDoubleIn("slack_weight", 1e-12, 1e12, s.slack_weight);
-  s.control_regularization =
-      node.GetDoubleIn("control_regularization", 0.0, 1e6, s.control_regularization);
-  s.proximal_weight = node.GetDoubleIn("proximal_weight", 0.0, 1e6, s.proximal_weight);
-  s.proximal_decay = node.GetDoubleIn("proximal_decay", kProximalDecayMin, 1.0, s.proximal_decay);
   if (node.Has("step_acceleration")) s.step_acceleration = node.GetBool("step_acceleration");
-  s.merit_dynamics_weight =
-      node.GetDoubleIn("merit_dynamics_weight", 1e-12, 1e12, s.merit_dynamics_weight);
-  s.merit_path_weight = node.GetDoubleIn("merit_path_weight", 1e-12, 1e12, s.merit_path_weight);
-  s.goldstein_parameter =
-      node.GetDoubleIn("goldstein_parameter", 1e-6, 0.499999, s.goldstein_parameter);
-  s.contraction = node.GetDoubleIn("contraction", 1e-3, 0.999, s.contraction);
-  s.max_line_search_steps =
-      static_cast<int>(node.GetIntIn("max_line_search_steps", 1, 100, s.max_line_search_steps));
-  s.virtual_control_weight =
-      node.GetDoubleIn("virtual_control_weight", 1e-12, 1e12, s.virtual_control_weight);
-  s.acceptance_ratio = node.GetDoubleIn("acceptance_ratio", 1e-6, 0.999999, s.acceptance_ratio);
-  s.trust_region_growth =
-      node.GetDoubleIn("trust_region_growth", 1.000001, 100.0, s.trust_region_growth);
-  s.trust_region_shrink =
-      node.GetDoubleIn("trust_region_shrink", 1e-6, 0.999999, s.trust_region_shrink);
   if (node.Has("initial_guess_bank_deg") && !(node.Child("initial_guess_bank_deg").IsScalar() &&
                                               node.GetString("initial_guess_bank_deg") == "auto")) {
     const ConfigNode banks = node.Child("initial_guess_bank_deg");
@@ -838,12 +773,8 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
     s.initial_guess = ParseInitialGuessKind(node.GetString("initial_guess"), node.source(),
                                             "optimizer.initial_guess");
   }
-  s.initial_guess_bank_rate_deg_s = node.GetDoubleIn("initial_guess_bank_rate_deg_s", -90.0, 90.0,
-                                                     s.initial_guess_bank_rate_deg_s);
   s.terminal_continuation = node.GetBool("terminal_continuation", s.terminal_continuation);
   s.infeasibility_retries = node.GetBool("infeasibility_retries", s.infeasibility_retries);
-  s.merit_terminal_weight =
-      node.GetDoubleIn("merit_terminal_weight", 0.0, 1e12, s.merit_terminal_weight);
   return s;
 }
 
@@ -1072,12 +1003,7 @@ struct ScpOptimizer::State {
         solver->UpdateObjectiveConstant(prob.objective_constant);
       }
       sol = solver->Solve();
-      ++result.socp_solves;
-      result.solver_time_s += sol.solve_time_s + sol.setup_time_s;
-      rec.solver_iterations += sol.iterations;
-      rec.solver_time_s += sol.solve_time_s + sol.setup_time_s;
-      const bool infeasible = sol.status == socp::Status::kPrimalInfeasible ||
-                              sol.status == socp::Status::kPrimalInfeasibleInaccurate;
+      const bool infeasible = detail::RecordSolve(sol, result, rec);
       if (!infeasible || !settings.infeasibility_retries) break;
       if (!detail::NextInfeasibilityRetry(widening, reach_scale)) break;
     }
