@@ -149,6 +149,11 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
   CampaignConfig c;
   c.source = source;
   c.text = text;
+  {
+    std::error_code ec;
+    const fs::path absolute = fs::absolute(base_dir, ec);
+    c.base_dir = ec ? base_dir : absolute.lexically_normal().string();
+  }
 
   const std::string mission_entry = root.GetString("mission");
   if (mission_text) {

@@ -54,6 +54,10 @@ bool LargerIsWorse(const std::string& metric);
 struct CampaignConfig {
   std::string source;  // the campaign file (or "<store>:config_yaml" for a rerun)
   std::string text;    // the campaign file's text, verbatim
+  // The absolute folder that relative paths in the campaign (`mission:`, a
+  // plug-in's `library`) were resolved against: the campaign file's folder
+  // at `run`, the store's `campaign_dir` at `rerun`.
+  std::string base_dir;
   mission::Mission mission;
   // The registered law's name (guidance::LawNames()) and its typed settings,
   // parsed once from the `guidance:` block.
@@ -72,7 +76,8 @@ CampaignConfig LoadCampaign(const std::string& path);
 // Parses campaign text. When `mission_text` is given, the `mission:` entry is
 // not read from disk: that text is parsed as the mission instead (this is how
 // a rerun rebuilds a campaign from its store alone). Otherwise `mission:` is
-// resolved relative to `base_dir`.
+// resolved relative to `base_dir`, as are the other relative paths (a
+// plug-in's `library`).
 // `mission_files` are then the copies of the data files it names
 // (mission::ParseMission's stored_files).
 CampaignConfig ParseCampaign(const std::string& text, const std::string& source,

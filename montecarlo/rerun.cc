@@ -106,8 +106,12 @@ RerunResult RerunTrial(const std::string& store_path, std::int64_t trial_index) 
         "command line", 0, "--trial",
         fmt::format("a trial index in [0, {}) for '{}'", info.trials_planned, store_path));
   }
-  RerunResult r{ParseCampaign(info.config_yaml, store_path + ":config_yaml", ".", info.mission_yaml,
-                              info.mission_files),
+  // Relative paths in the campaign resolve as at `run`: against the campaign
+  // file's folder the store records (a store without the record: the
+  // current directory).
+  const std::string base_dir = info.campaign_dir.empty() ? "." : info.campaign_dir;
+  RerunResult r{ParseCampaign(info.config_yaml, store_path + ":config_yaml", base_dir,
+                              info.mission_yaml, info.mission_files),
                 info.seed,
                 info.trials_planned,
                 {},

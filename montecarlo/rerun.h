@@ -2,8 +2,10 @@
 // Reproducing one trial of a stored campaign from the store alone.
 //
 // The campaign is rebuilt from the store's `config_yaml` and `mission_yaml`
-// attributes and its copies of the mission's data files (/mission_files;
-// nothing is read from disk besides the store), trial K is
+// attributes and its copies of the mission's data files (/mission_files).
+// Besides the store, only the files the campaign names (a plug-in library)
+// are read from disk, resolved as `run` resolved them: against the campaign
+// file's folder, which the store records as `campaign_dir`. Trial K is
 // sampled from the stored seed and planned count, and flown again. Because
 // a trial depends only on (seed, K), the result equals the stored row bit for
 // bit in every non-timing column.

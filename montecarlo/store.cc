@@ -174,6 +174,7 @@ StoreWriteStats WriteStoreFromJournal(const std::string& journal_path, const Cam
     file.SetAttribute("mission_yaml", header.mission_yaml);
     io::WriteMissionFiles(file, header.mission_files);
     file.SetAttribute("guidance", config.guidance_mode);
+    file.SetAttribute("campaign_dir", config.base_dir);
     file.SetAttribute("retention", retention.Describe());
     const mission::Mission& m = config.mission;
     file.SetAttribute("limit_heat_rate_W_m2", m.limits.heat_rate_W_m2);
@@ -296,6 +297,8 @@ StoreInfo ReadStoreInfoUnguarded(const std::string& path) {
   info.mission_yaml = file.GetAttribute<std::string>("mission_yaml");
   info.mission_files = io::ReadMissionFiles(file);
   info.guidance = file.HasAttribute("guidance") ? file.GetAttribute<std::string>("guidance") : "";
+  info.campaign_dir =
+      file.HasAttribute("campaign_dir") ? file.GetAttribute<std::string>("campaign_dir") : "";
   info.created_utc =
       file.HasAttribute("created_utc") ? file.GetAttribute<std::string>("created_utc") : "";
   info.seed = static_cast<std::uint64_t>(file.GetAttribute<std::int64_t>("seed"));

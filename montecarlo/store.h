@@ -75,6 +75,10 @@ struct StoreInfo {
   // core/io/mission_files.h; empty for a store written before it existed).
   std::map<std::string, std::string> mission_files;
   std::string guidance;
+  // The campaign file's folder at `run` (CampaignConfig::base_dir), against
+  // which rerun resolves the campaign's relative paths; empty for a store
+  // written before the attribute existed.
+  std::string campaign_dir;
   std::string created_utc;
   std::uint64_t seed = 0;
   std::int64_t trials_planned = 0;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/h5/h5.h"
 #include "montecarlo/campaign.h"
 #include "montecarlo/store.h"
 #include "tests/montecarlo/test_util.h"
@@ -115,6 +116,42 @@ TEST(PluginCampaign, TheExamplePredictorCorrectorFliesASmallCampaign) {
     EXPECT_DOUBLE_EQ(r->Value("final_time_s"), 1600.0);
   }
   EXPECT_GE(reachable, 4);
+}
+
+// `corridor rerun STORE --trial K` run from `cwd`; its exit code.
+int RerunCorridor(const std::string& cwd, const std::string& store) {
+  const std::string command = "cd '" + cwd + "' && " + std::string(CORRIDOR_BINARY) + " rerun '" +
+                              store + "' --trial 1 > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A campaign naming its plug-in by a path relative to the campaign file:
+// rerun resolves it against the campaign's folder, as run did, from any
+// current directory (the store records the folder as `campaign_dir`). A
+// store without that record (written before it existed) resolves it against
+// the current directory, as rerun always did.
+TEST(PluginCampaign, RerunResolvesARelativeLibraryAgainstTheCampaignFolder) {
+  ScratchDir dir("plugin-rerun");
+  fs::create_directories(dir / "lib");
+  fs::create_directories(dir / "elsewhere");
+  fs::copy_file(PluginDir() + "/libcorridor_test_plugin.so", dir / "lib/law.so");
+  const std::string campaign = WriteCampaign(
+      dir, "c.yaml",
+      WithGuidance(3, "{mode: plugin, library: lib/law.so, cycles: 5, settings: {bank_deg: 40}}"));
+  const std::string store = dir / "s.h5";
+  ASSERT_EQ(RunCorridor(campaign, store), 0);
+  EXPECT_EQ(ReadStoreInfo(store).campaign_dir,
+            fs::absolute(dir.path()).lexically_normal().string());
+  EXPECT_EQ(RerunCorridor(dir / "elsewhere", store), 0);
+  EXPECT_EQ(RerunCorridor(dir.path().string(), store), 0);
+
+  const std::string old = dir / "old.h5";
+  fs::copy_file(store, old);
+  h5::File::Open(old, h5::OpenMode::kReadWrite).DeleteAttribute("campaign_dir");
+  EXPECT_EQ(ReadStoreInfo(old).campaign_dir, "");
+  EXPECT_EQ(RerunCorridor(dir.path().string(), old), 0);
+  EXPECT_EQ(RerunCorridor(dir / "elsewhere", old), 2);
 }
 
 // The shipped campaign names the example by a path relative to itself,
