@@ -53,11 +53,14 @@ target_compile_features(corridor_guidance_plugin INTERFACE cxx_std_17)
 corridor_add_library(corridor_guidance core/guidance
   PUBLIC_DEPS corridor_scp
   PRIVATE_DEPS corridor_guidance_plugin nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# A mission file with the typed settings of its optimizer and guidance blocks
+# (setup::MissionFile), one layer above core/scp and core/guidance.
+corridor_add_library(corridor_setup core/setup PUBLIC_DEPS corridor_guidance)
 
 add_library(corridor_core INTERFACE)
 target_link_libraries(corridor_core INTERFACE
   corridor_common corridor_models corridor_plant corridor_mission corridor_solver corridor_h5
-  corridor_scp corridor_guidance corridor_io)
+  corridor_scp corridor_guidance corridor_setup corridor_io)
 
 corridor_add_library(corridor_dispersions dispersions PUBLIC_DEPS corridor_common Corridor::BoostMath)
 corridor_add_library(corridor_montecarlo montecarlo

@@ -19,6 +19,7 @@
 #include "core/scp/free_time.h"
 #include "core/scp/scp.h"
 #include "core/scp/verification.h"
+#include "core/setup/mission_file.h"
 #include "corridor/version.h"
 
 namespace corridor::cli {
@@ -36,9 +37,9 @@ struct OptimizeArgs {
 
 int RunOptimize(const OptimizeArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  const mission::Mission m = mission::LoadMission(args.mission_path);
-  scp::ScpSettings settings =
-      m.optimizer ? scp::ParseScpSettings(*m.optimizer) : scp::ScpSettings{};
+  const setup::MissionFile mission_file = setup::LoadMissionFile(args.mission_path);
+  const mission::Mission& m = mission_file.mission;
+  scp::ScpSettings settings = mission_file.optimizer;
   if (!args.objective.empty()) {
     settings.objective = scp::ParseObjective(args.objective, "command line", "--objective");
   }

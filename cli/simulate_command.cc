@@ -2,7 +2,6 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -16,6 +15,7 @@
 #include "core/guidance/registry.h"
 #include "core/io/trajectory_io.h"
 #include "core/mission/mission.h"
+#include "core/setup/mission_file.h"
 #include "dispersions/dispersion_set.h"
 #include "montecarlo/campaign.h"
 #include "montecarlo/record.h"
@@ -59,7 +59,13 @@ nlohmann::json CyclesJson(const std::vector<guidance::CycleRecord>& cycles) {
 
 int RunSimulate(const SimulateArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  const mission::Mission m = mission::LoadMission(args.mission_path);
+  // The law through the registry: --guidance names it, and the mission
+  // file's `guidance:` block is parsed for it with the file (relative paths
+  // against the mission file's folder): closed-loop and plug-in laws take
+  // their settings from it, open loop only its `objective` (the reference it
+  // flies without --bank-deg).
+  const setup::MissionFile file = setup::LoadMissionFile(args.mission_path, {args.guidance});
+  const mission::Mission& m = file.mission;
   if (args.bank_deg && args.guidance != "open-loop") {
     throw InputError("command line", 0, "--bank-deg", "only applies to --guidance open-loop");
   }
@@ -88,31 +94,14 @@ int RunSimulate(const SimulateArgs& args) {
                        "cannot retarget)");
     }
   }
-  // The law through the registry: --guidance names it; closed-loop and
-  // plug-in laws take their settings from the mission's `guidance:` block
-  // (relative paths against the mission file), open loop flies --bank-deg or,
-  // without it, the optimized reference's bank history.
-  std::filesystem::path mission_dir = std::filesystem::path(args.mission_path).parent_path();
-  if (mission_dir.empty()) mission_dir = ".";
-  const guidance::GuidanceContext context{m, mission_dir.string()};
-  guidance::GuidanceSpec spec;
+  // Open loop flies --bank-deg or, without it, the optimized reference's
+  // bank history.
+  guidance::GuidanceSpec spec = *file.guidance;
   if (args.guidance == "open-loop") {
-    YAML::Node block(YAML::NodeType::Map);
-    block["mode"] = "open-loop";
-    if (m.guidance && m.guidance->Has("objective")) {
-      block["objective"] = m.guidance->GetString("objective");
-    }
-    spec = guidance::ParseGuidance("open-loop", ConfigNode(block, m.source, "guidance"), context);
     auto open = std::make_shared<guidance::OpenLoopSettings>(
         guidance::SettingsAs<guidance::OpenLoopSettings>(*spec.settings));
     open->bank_deg = args.bank_deg;
     spec.settings = std::move(open);
-  } else {
-    spec = guidance::ParseGuidance(
-        args.guidance,
-        m.guidance ? *m.guidance
-                   : ConfigNode(YAML::Node(YAML::NodeType::Map), m.source, "guidance"),
-        context);
   }
   // Validates the path before the flight.
   OutputFile out(args.out_path, "--out",

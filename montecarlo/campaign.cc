@@ -11,6 +11,7 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/setup/mission_file.h"
 
 namespace corridor::montecarlo {
 namespace {
@@ -156,10 +157,15 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
   }
 
   const std::string mission_entry = root.GetString("mission");
+  // The mission file with its optimizer settings (the base of a law that
+  // optimizes a reference); its own `guidance:` block is not read, the
+  // campaign's applies.
+  setup::MissionFile mission_file;
   if (mission_text) {
-    c.mission =
-        mission::ParseMission(ConfigNode::LoadString(*mission_text, source + ":mission_yaml"),
-                              *mission_text, &mission_files);
+    setup::MissionFileOptions options;
+    options.stored_files = &mission_files;
+    mission_file = setup::ParseMissionFile(
+        ConfigNode::LoadString(*mission_text, source + ":mission_yaml"), *mission_text, options);
   } else {
     fs::path p(mission_entry);
     if (p.is_relative()) p = fs::path(base_dir) / p;
@@ -176,12 +182,13 @@ CampaignConfig ParseCampaign(const std::string& text, const std::string& source,
                                    "exist)",
                                    p.string()));
     }
-    c.mission = mission::LoadMission(p.string());
+    mission_file = setup::LoadMissionFile(p.string());
   }
+  c.mission = std::move(mission_file.mission);
 
   const ConfigNode g = root.Child("guidance");
   g.ExpectMap();
-  c.guidance = guidance::ParseGuidance(g, {c.mission, base_dir});
+  c.guidance = guidance::ParseGuidance(g, {c.mission, mission_file.optimizer, base_dir});
   c.guidance_mode = c.guidance.mode;
 
   const long long seed = root.GetInt("seed");

@@ -331,11 +331,8 @@ LawRegistration ClosedLoopLaw(bool online) {
   LawRegistration r;
   r.mode = online ? "online" : "offline";
   r.parse = [](const ConfigNode& block, const GuidanceContext& context) {
-    const scp::ScpSettings base = context.mission.optimizer
-                                      ? scp::ParseScpSettings(*context.mission.optimizer)
-                                      : scp::ScpSettings{};
     auto s = std::make_shared<ClosedLoopLawSettings>();
-    s->loop = ParseClosedLoopSettings(block, base);
+    s->loop = ParseClosedLoopSettings(block, context.optimizer);
     return std::shared_ptr<const LawSettings>(std::move(s));
   };
   // The reference is optimized once, here, with the nominal models and

@@ -41,8 +41,7 @@ LawRegistration OpenLoopLaw() {
     block.ExpectOnly({"mode", "bank_deg", "objective"});
     auto s = std::make_shared<OpenLoopSettings>();
     if (block.Has("bank_deg")) s->bank_deg = block.GetDoubleIn("bank_deg", -180.0, 180.0);
-    s->reference = context.mission.optimizer ? scp::ParseScpSettings(*context.mission.optimizer)
-                                             : scp::ScpSettings{};
+    s->reference = context.optimizer;
     if (block.Has("objective")) {
       s->reference.objective =
           scp::ParseObjective(block.GetString("objective"), block.source(), "guidance.objective");

@@ -16,6 +16,7 @@
 #include "core/common/error.h"
 #include "core/guidance/guidance.h"
 #include "core/mission/mission.h"
+#include "core/scp/scp.h"
 
 namespace corridor::guidance {
 
@@ -25,11 +26,15 @@ class LawSettings {
   virtual ~LawSettings() = default;
 };
 
-// What a law's parser may read besides its block: the mission it will fly
-// (its optimizer settings, for example) and the directory that relative
-// paths in the block are resolved against (that of the file naming them).
+// What a law's parser may read besides its block: the mission it will fly,
+// the typed settings of that mission file's `optimizer:` block (parsed once
+// with the file, setup::MissionFile; the defaults when it has none), which
+// the laws that optimize a reference start from, and the directory that
+// relative paths in the block are resolved against (that of the file naming
+// them).
 struct GuidanceContext {
   const mission::Mission& mission;
+  const scp::ScpSettings& optimizer;
   std::string base_dir = ".";
 };
 

@@ -362,10 +362,12 @@ Mission ParseMission(const ConfigNode& root, const std::string& text,
           ? ParsePlant(root.Child("plant"), m.limits)
           : ParsePlant(ConfigNode(YAML::Node(YAML::NodeType::Map), m.source, "plant"), m.limits);
   ParseFlightTimeAndTerminal(root, m);
-  m.optimizer = root.OptionalChild("optimizer");
-  m.guidance = root.OptionalChild("guidance");
-  if (m.optimizer) m.optimizer->ExpectMap();
-  if (m.guidance) m.guidance->ExpectMap();
+  if (const std::optional<ConfigNode> optimizer = root.OptionalChild("optimizer")) {
+    optimizer->ExpectMap();
+  }
+  if (const std::optional<ConfigNode> guidance = root.OptionalChild("guidance")) {
+    guidance->ExpectMap();
+  }
   if (m.target.altitude_m >= m.entry.altitude_m) {
     root.Child("target").FailAt("altitude_m",
                                 "the target altitude must be below the entry altitude");

@@ -73,10 +73,6 @@ struct Mission {
   std::optional<Terminal> terminal;                    // set: flights end at its event
   Limits limits;
   plant::PlantOptions plant;
-  // Component settings validated by their own parsers when used: the
-  // trajectory optimizer (scp::ParseScpSettings) and guidance.
-  std::optional<ConfigNode> optimizer;
-  std::optional<ConfigNode> guidance;
 
   bool free_final_time() const { return flight_time_bounds.has_value(); }
   // The end time given to the plant: the terminal event's max_time_s when a
@@ -87,7 +83,9 @@ struct Mission {
 
 // Reads and validates a mission file. Throws InputError naming the file, the
 // line and the field for unknown keys, missing fields, wrong types and
-// out-of-range values.
+// out-of-range values. The file's `optimizer:` and `guidance:` blocks must be
+// mappings; their contents are the settings of the components above
+// core/mission, which setup::MissionFile (core/setup/mission_file.h) parses.
 Mission LoadMission(const std::string& path);
 // Parses a mission's text (`root` is its YAML). The data files it names are
 // read from disk relative to root.source(), unless `stored_files` is given:

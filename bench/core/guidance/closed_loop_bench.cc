@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/guidance/closed_loop.h"
+#include "core/setup/mission_file.h"
 #include "montecarlo/campaign.h"
 
 namespace corridor::guidance {
@@ -17,11 +18,12 @@ namespace {
 void BM_GuidedFlight(benchmark::State& state) {
   const bool online = state.range(0) >= 1;
   const bool out_of_reach = state.range(0) == 2;
-  static const mission::Mission m =
-      mission::LoadMission(std::string(CORRIDOR_SOURCE_DIR) + "/configs/missions/rlv-entry.yaml");
+  static const setup::MissionFile file =
+      setup::LoadMissionFile(std::string(CORRIDOR_SOURCE_DIR) + "/configs/missions/rlv-entry.yaml");
+  static const mission::Mission& m = file.mission;
   static const auto model = std::make_shared<const models::EntryModel>(m.model);
   ClosedLoopSettings settings;
-  settings.reference = scp::ParseScpSettings(*m.optimizer);
+  settings.reference = file.optimizer;
   static const scp::NodeTrajectory reference = OptimizeReference(m, *model, settings.reference);
   const ClosedLoopGuidance g(m, model, settings, online, reference);
   TrialSetup setup;

@@ -26,7 +26,7 @@ class ClosedLoop : public ::testing::Test {
     mission_ = new mission::Mission(mission::LoadMission(kMission));
     model_ = std::make_shared<const models::EntryModel>(mission_->model);
     settings_ = new ClosedLoopSettings();
-    settings_->reference = scp::ParseScpSettings(*mission_->optimizer);
+    settings_->reference = scp::ParseScpSettings(ConfigNode::LoadFile(kMission).Child("optimizer"));
     reference_ =
         new scp::NodeTrajectory(OptimizeReference(*mission_, *model_, settings_->reference));
   }
@@ -383,7 +383,9 @@ TEST(ClosedLoopSettingsParsing, OnlineStartFromTheInitialGuessBuildsTheGuessAsRe
   const mission::Mission m = mission::LoadMission(kMission);
   const ConfigNode block = ConfigNode::LoadString(
       "guidance:\n  mode: online\n  online_start: initial-guess\n", "c.yaml");
-  const GuidanceSpec spec = ParseGuidance(block.Child("guidance"), GuidanceContext{m});
+  const scp::ScpSettings optimizer =
+      scp::ParseScpSettings(ConfigNode::LoadFile(kMission).Child("optimizer"));
+  const GuidanceSpec spec = ParseGuidance(block.Child("guidance"), GuidanceContext{m, optimizer});
   const std::unique_ptr<Guidance> g = MakeGuidance(spec, m);
   const auto* online = dynamic_cast<const ClosedLoopGuidance*>(g.get());
   ASSERT_NE(online, nullptr);

@@ -48,8 +48,10 @@ class PluginLawTest : public ::testing::Test {
       if (end == std::string::npos) break;
       start = end + 1;
     }
+    // A plug-in's settings do not depend on the mission's optimizer settings.
+    const scp::ScpSettings optimizer;
     return ParseGuidance(ConfigNode::LoadString(text, "campaign.yaml").Child("guidance"),
-                         {*mission_, dir});
+                         {*mission_, optimizer, dir});
   }
   static std::string Block(const std::string& library, const std::string& extra = "") {
     return "mode: plugin\nlibrary: " + library + "\ncycles: 4\n" + extra;
@@ -80,16 +82,13 @@ TEST_F(PluginLawTest, BrokenLibrariesAreInputErrorsBeforeAnyTrial) {
   ExpectInputError(Block("/no/such/libfoo.so"), "guidance.library", "does not exist");
   // A file that is not a shared library.
   ExpectInputError(Block(kMission), "guidance.library", "could not be loaded");
-  ExpectInputError(Block(kMissingSymbol), "guidance.library",
-                   "corridor_guidance_cycle");
-  ExpectInputError(Block(kWrongVersion), "guidance.library",
-                   "interface version 1");
+  ExpectInputError(Block(kMissingSymbol), "guidance.library", "corridor_guidance_cycle");
+  ExpectInputError(Block(kWrongVersion), "guidance.library", "interface version 1");
   // Settings the plug-in refuses, and keys the block does not have.
   ExpectInputError(Block(kPlugin, "settings: {refuse: true}\n"), "guidance.settings",
                    "settings refused");
   ExpectInputError(Block(kPlugin, "setings: {}\n"), "guidance.setings", "unknown key");
-  ExpectInputError(Block(kPlugin, "settings: [1, 2]\n"), "guidance.settings",
-                   "mapping");
+  ExpectInputError(Block(kPlugin, "settings: [1, 2]\n"), "guidance.settings", "mapping");
   ExpectInputError("mode: plugin\ncycles: 4\n", "guidance.library", "");
 }
 
@@ -104,8 +103,7 @@ TEST_F(PluginLawTest, RelativeLibraryPathsResolveAgainstTheFileNamingThem) {
 // A plug-in commanding a constant bank flies the open-loop constant-bank
 // flight: the same plant, only restarted at each cycle boundary.
 TEST_F(PluginLawTest, AConstantBankPluginFliesLikeOpenLoop) {
-  const auto g =
-      MakeGuidance(Parse(Block(kPlugin, "settings: {bank_deg: 35}\n")), *mission_);
+  const auto g = MakeGuidance(Parse(Block(kPlugin, "settings: {bank_deg: 35}\n")), *mission_);
   EXPECT_EQ(g->Name(), "plugin");
   const TrialOutcome p = g->Fly(Nominal());
   const OpenLoopGuidance open(*mission_,
@@ -132,9 +130,8 @@ TEST_F(PluginLawTest, AConstantBankPluginFliesLikeOpenLoop) {
 }
 
 TEST_F(PluginLawTest, ALawThatFailsEndsItsTrialAsAGuidanceFailure) {
-  const auto g = MakeGuidance(
-      Parse(Block(kPlugin, "settings: {bank_deg: 35, fail_at_cycle: 2}\n")),
-      *mission_);
+  const auto g = MakeGuidance(Parse(Block(kPlugin, "settings: {bank_deg: 35, fail_at_cycle: 2}\n")),
+                              *mission_);
   const TrialOutcome o = g->Fly(Nominal());
   EXPECT_EQ(o.status, TrialStatus::kGuidanceFailure);
   EXPECT_NE(o.failure_reason.find("failing on purpose at cycle 2"), std::string::npos)
@@ -145,8 +142,8 @@ TEST_F(PluginLawTest, ALawThatFailsEndsItsTrialAsAGuidanceFailure) {
   EXPECT_NEAR(o.report.flight.final_state.time_s, 800.0, 1e-6);
 
   // A command the host cannot fly is the law's failure too.
-  const auto bad = MakeGuidance(
-      Parse(Block(kPlugin, "settings: {bad_command: true}\n")), *mission_);
+  const auto bad =
+      MakeGuidance(Parse(Block(kPlugin, "settings: {bad_command: true}\n")), *mission_);
   const TrialOutcome b = bad->Fly(Nominal());
   EXPECT_EQ(b.status, TrialStatus::kGuidanceFailure);
   EXPECT_NE(b.failure_reason.find("do not increase"), std::string::npos) << b.failure_reason;

@@ -57,7 +57,8 @@ class TrackingProblem : public ::testing::Test {
     model_ = new models::EntryModel(mission_->model);
     // An exactly discretized reference, which the tracking tests below track
     // with the exact discretization too (Exact()).
-    scp::ScpSettings settings = scp::ParseScpSettings(*mission_->optimizer);
+    scp::ScpSettings settings =
+        scp::ParseScpSettings(ConfigNode::LoadFile(kMission).Child("optimizer"));
     settings.discretization = scp::Discretization::kExact;
     const scp::NodeTrajectory reference = OptimizeReference(*mission_, *model_, settings);
     grid_ = new scp::NodeTrajectory(

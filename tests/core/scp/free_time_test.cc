@@ -121,7 +121,7 @@ TEST(FreeFinalTime, OptimumIsNoWorseThanASweepOfFixedTimes) {
 TEST(FreeFinalTime, ShippedBenchmarkIsFlightVerified) {
   const Fixture f;
   for (Objective objective : {Objective::kMaxFinalSpeed, Objective::kMinFinalSpeed}) {
-    ScpSettings settings = ParseScpSettings(*f.mission.optimizer);
+    ScpSettings settings = ParseScpSettings(ConfigNode::LoadFile(kMission).Child("optimizer"));
     settings.objective = objective;
     const ScpResult r = OptimizeMission(f.mission, f.model, settings);
     ASSERT_TRUE(r.converged()) << ToString(objective) << ": " << r.message;
