@@ -56,11 +56,12 @@ int RunOptimize(const OptimizeArgs& args) {
   settings.export_directory = args.export_dir;
   OutputFile out(args.out_path, "--out", {{args.mission_path, "the mission file"}});
   const models::EntryModel model(m.model);
-  if (m.free_final_time() && (settings.discretization != scp::Discretization::kExact ||
-                              settings.algorithm != scp::Algorithm::kBasic)) {
-    throw InputError(args.mission_path, 0, "optimizer",
-                     "a free final time (flight_time_s: {min, max}) needs "
-                     "optimizer.discretization: exact and the basic algorithm");
+  // The mission file's own optimizer block was checked against a free final
+  // time when it was read (setup::MissionFile); the command line may still
+  // ask for another algorithm.
+  if (m.free_final_time() && settings.algorithm != scp::Algorithm::kBasic) {
+    throw InputError("command line", 0, "--algorithm",
+                     "basic: a free final time (flight_time_s: {min, max}) supports no other");
   }
   const scp::ScpResult result = scp::OptimizeMission(m, model, settings);
   const scp::Verification v = scp::Verify(m, model, result);

@@ -14,6 +14,7 @@ corridor_add_test_dir(test_montecarlo tests/montecarlo corridor_montecarlo)
 corridor_add_test_dir(test_reports tests/reports corridor_reports)
 corridor_add_test_dir(test_cli tests/cli corridor_core corridor_reports nlohmann_json::nlohmann_json)
 corridor_add_test_dir(test_include_corridor tests/include/corridor Corridor::guidance_plugin)
+corridor_add_test_dir(test_examples_plugins_fnpeg tests/examples/plugins/fnpeg corridor_guidance)
 
 # Guidance plug-ins for the tests of core/guidance/plugin_law.cc: a working
 # one (C++, through the shim) and two broken ones (C), built into
@@ -32,7 +33,7 @@ endforeach()
 set_target_properties(${CORRIDOR_TEST_PLUGINS} PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/plugins)
 target_link_libraries(test_core_guidance PRIVATE Corridor::guidance_plugin)
-foreach(t test_core_guidance test_montecarlo test_cli)
+foreach(t test_core_guidance test_montecarlo test_cli test_examples_plugins_fnpeg)
   add_dependencies(${t} ${CORRIDOR_TEST_PLUGINS} corridor_fnpeg)
 endforeach()
 

@@ -28,15 +28,33 @@ guidance::GuidanceSpec ParseMissionGuidance(const ConfigNode& root, const Missio
       context);
 }
 
+// What the free-final-time optimizer (core/scp/free_time.h) supports: the
+// exact discretization, the basic algorithm and no step acceleration. A
+// mission file asking otherwise is bad input, named at its key.
+void CheckFreeFinalTimeOptimizer(const ConfigNode& root, const std::optional<ConfigNode>& block,
+                                 const scp::ScpSettings& settings) {
+  auto fail = [&](const std::string& key, const std::string& expected) {
+    if (block) block->FailAt(key, expected);
+    root.FailAt("optimizer", expected);
+  };
+  if (settings.discretization != scp::Discretization::kExact)
+    fail("discretization", "exact: a free final time (flight_time_s: {min, max}) needs it");
+  if (settings.algorithm != scp::Algorithm::kBasic)
+    fail("algorithm", "basic: a free final time (flight_time_s: {min, max}) supports no other");
+  if (settings.step_acceleration.value_or(false))
+    fail("step_acceleration",
+         "false: step acceleration is not implemented under a free final time");
+}
+
 }  // namespace
 
 MissionFile ParseMissionFile(const ConfigNode& root, const std::string& text,
                              const MissionFileOptions& options) {
   MissionFile file;
   file.mission = mission::ParseMission(root, text, options.stored_files);
-  if (const std::optional<ConfigNode> optimizer = root.OptionalChild("optimizer")) {
-    file.optimizer = scp::ParseScpSettings(*optimizer);
-  }
+  const std::optional<ConfigNode> optimizer = root.OptionalChild("optimizer");
+  if (optimizer) file.optimizer = scp::ParseScpSettings(*optimizer);
+  if (file.mission.free_final_time()) CheckFreeFinalTimeOptimizer(root, optimizer, file.optimizer);
   if (!options.guidance_mode.empty()) file.guidance = ParseMissionGuidance(root, file, options);
   return file;
 }

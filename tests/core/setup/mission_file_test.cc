@@ -136,6 +136,36 @@ TEST(MissionFile, ABadGuidanceBlockIsAnErrorOnlyForTheLawThatReadsIt) {
   EXPECT_NE(missing.find("guidance.library"), std::string::npos) << missing;
 }
 
+// A free-final-time mission's optimizer block must ask for what the
+// free-final-time optimizer supports (core/scp/free_time.h): the error names
+// the key, on its line, when the file is read, so that `run` and `simulate`
+// exit 2 as `optimize` does instead of failing when the reference is
+// optimized.
+TEST(MissionFile, AFreeFinalTimeMissionRefusesWhatItsOptimizerCannotDo) {
+  std::ifstream in(kMissionDir + "/rlv-entry-free-tf.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string basic = "  algorithm: basic";
+  ASSERT_NE(text.find(basic), std::string::npos);
+  auto with = [&](const std::string& name, const std::string& line) {
+    std::string t = text;
+    t.replace(t.find(basic), basic.size(), line);
+    return Write(name, t);
+  };
+  const std::string trust =
+      ErrorOf([&] { LoadMissionFile(with("free-trust.yaml", "  algorithm: trust-region")); });
+  EXPECT_NE(trust.find("optimizer.algorithm"), std::string::npos) << trust;
+  EXPECT_NE(trust.find("basic"), std::string::npos) << trust;
+  const std::string seed = ErrorOf(
+      [&] { LoadMissionFile(with("free-seed.yaml", "  algorithm: basic\n  method: seed")); });
+  EXPECT_NE(seed.find("optimizer.discretization"), std::string::npos) << seed;
+  const std::string accelerated = ErrorOf([&] {
+    LoadMissionFile(with("free-accel.yaml", "  algorithm: basic\n  step_acceleration: true"));
+  });
+  EXPECT_NE(accelerated.find("optimizer.step_acceleration"), std::string::npos) << accelerated;
+  EXPECT_NO_THROW(
+      LoadMissionFile(with("free-ok.yaml", "  algorithm: basic\n  step_acceleration: false")));
+}
+
 // From text, as a store rebuilds it: the same settings as from the file.
 TEST(MissionFile, ParsedFromTextAsFromTheFile) {
   const std::string path = kMissionDir + "/rlv-entry-free-tf.yaml";
