@@ -28,8 +28,26 @@ void ClosedLoopSettings::Validate() const {
   reference.Validate();
 }
 
+const char* ToString(GuidanceMethod method) {
+  return method == GuidanceMethod::kSeed ? "seed" : "corridor";
+}
+
+void ApplySeedMethod(ClosedLoopSettings& s) {
+  s.method = GuidanceMethod::kSeed;
+  ApplyTrackingLaw(s.tracking, TrackingLaw::kPrinted);
+  s.online_start = ClosedLoopSettings::OnlineStart::kInitialGuess;
+  s.reference_proximal_weight = 0.0;
+  s.tracking.path_margin = {0.0, 0.0, 0.0};
+  s.tracking.keep_reference_bank_sign = false;
+  s.reference_elastic_weight = 0.0;
+  s.recovery_iterations = 0;
+  s.linearize_about_plan = false;
+}
+
 ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::ScpSettings& base) {
   node.ExpectOnly({"mode",
+                   "method",
+                   "tracking_law",
                    "cycles",
                    "intervals_per_cycle",
                    "terminal_weight",
@@ -51,12 +69,25 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
                    "reference_proximal_weight"});
   ClosedLoopSettings s;
   s.reference = base;
+  if (node.Has("method") && node.GetEnum("method", {"corridor", "seed"}) == "seed") {
+    ApplySeedMethod(s);
+  }
+  if (node.Has("tracking_law")) {
+    ApplyTrackingLaw(s.tracking, node.GetEnum("tracking_law", {"corridor", "printed"}) == "printed"
+                                     ? TrackingLaw::kPrinted
+                                     : TrackingLaw::kCorridor);
+  }
   s.cycles = static_cast<int>(node.GetIntIn("cycles", 1, 1000, s.cycles));
   s.intervals_per_cycle =
       static_cast<int>(node.GetIntIn("intervals_per_cycle", 1, 1000, s.intervals_per_cycle));
   s.tracking.terminal_weight =
       node.GetDoubleIn("terminal_weight", 0.0, 1e9, s.tracking.terminal_weight);
   s.tracking.state_weight = node.GetDoubleIn("state_weight", 0.0, 1e9, s.tracking.state_weight);
+  if (node.Has("bank_state_weight") && s.tracking.law == TrackingLaw::kPrinted) {
+    node.FailAt("bank_state_weight",
+                "no bank_state_weight under the printed tracking law (the bank is its control: "
+                "control_weight is R on the bank error)");
+  }
   s.tracking.bank_state_weight =
       node.GetDoubleIn("bank_state_weight", 0.0, 1e9, s.tracking.bank_state_weight);
   s.tracking.control_weight =

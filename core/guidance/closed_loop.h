@@ -28,7 +28,15 @@
 
 namespace corridor::guidance {
 
+// Corridor's guidance (the default) or the guidance as printed in Wang (2018),
+// Algorithms 6.1-6.3 (ApplySeedMethod()), mirroring scp::Method.
+enum class GuidanceMethod { kCorridor, kSeed };
+const char* ToString(GuidanceMethod method);
+
 struct ClosedLoopSettings {
+  // Which preset the settings started from (informational: what acts is the
+  // fields below; ApplySeedMethod() sets it to kSeed).
+  GuidanceMethod method = GuidanceMethod::kCorridor;
   int cycles = 20;  // kG
   int intervals_per_cycle = 20;
   TrackingSettings tracking;
@@ -79,8 +87,28 @@ struct ClosedLoopSettings {
   void Validate() const;
 };
 
+// The guidance as printed (Algorithms 6.1-6.3): the printed tracking law and
+// weights (ApplyTrackingLaw(kPrinted)), online_start kInitialGuess,
+// reference_proximal_weight 0, no path margins, no bank-sign constraint, no
+// elastic retry (reference_elastic_weight 0), no re-plan after a failed
+// tracking solve (recovery_iterations 0), offline linearization about the
+// reference (linearize_about_plan false); method becomes kSeed. The
+// optimizer's settings (`reference`) are not touched: `optimizer.method`
+// selects them.
+//
+// What the printed method cannot run without, and keeps in seed mode: values
+// for the bank-error bound and the state-error tolerance (printed as symbols
+// only; Corridor's defaults), a penalized slack on the linearized path
+// limits (the QCQP with hard limits is infeasible wherever a dispersion puts
+// a limit out of reach), and a rule for a failed convex solve (the last good
+// command is flown and a fallback recorded).
+void ApplySeedMethod(ClosedLoopSettings& settings);
+
 // Reads a `guidance:` block (mode, cycles, intervals_per_cycle, tracking
-// weights, error tolerance, objective). Unknown keys throw InputError.
+// weights, error tolerance, objective). Unknown keys throw InputError. The
+// key `method: corridor | seed` selects the preset first (seed:
+// ApplySeedMethod()), then `tracking_law: corridor | printed` the law and its
+// weights (ApplyTrackingLaw()); every other key present then overrides them.
 ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::ScpSettings& base);
 
 // The typed settings of the `offline` and `online` laws: the block parsed by

@@ -17,6 +17,20 @@ namespace corridor::guidance {
 using models::kDegToRad;
 using models::Vector7;
 
+const char* ToString(TrackingLaw law) {
+  return law == TrackingLaw::kPrinted ? "printed" : "corridor";
+}
+
+void ApplyTrackingLaw(TrackingSettings& s, TrackingLaw law) {
+  const TrackingSettings corridor;
+  s.law = law;
+  const bool printed = law == TrackingLaw::kPrinted;
+  s.terminal_weight = printed ? kPrintedTerminalWeight : corridor.terminal_weight;
+  s.state_weight = printed ? kPrintedStateWeight : corridor.state_weight;
+  s.control_weight = printed ? kPrintedControlWeight : corridor.control_weight;
+  s.bank_state_weight = corridor.bank_state_weight;  // unused by the printed law
+}
+
 void TrackingSettings::Validate() const {
   if (!(terminal_weight >= 0.0) || !(state_weight >= 0.0) || !(bank_state_weight >= 0.0) ||
       !(control_weight > 0.0)) {
@@ -86,6 +100,7 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
                              const TrackingSettings& settings,
                              const scp::NodeTrajectory* linearization) {
   const models::Scaling& s = model.scaling();
+  const bool printed = settings.law == TrackingLaw::kPrinted;
   const int nodes = static_cast<int>(ref.size());
   const int m = nodes - 1;
   if (m < 1) throw ApiError("SolveTracking: the reference needs at least two nodes");
@@ -120,9 +135,14 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   auto le = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
     b.AddInequality(entry(-rhs, terms));
   };
-  // Initial error.
+  // Initial error: the measured state; under the printed law the first
+  // node's bank is a decision, so only the six flight states are fixed.
   const Vector7 e0 = x_now - lin.x[0];
-  for (int j = 0; j < 7; ++j) b.AddEquality(entry(-e0[j], {{v.state(0, j), 1.0}}));
+  for (int j = 0; j < (printed ? 6 : 7); ++j) b.AddEquality(entry(-e0[j], {{v.state(0, j), 1.0}}));
+  // Under the printed law the last node's bank rate enters no constraint
+  // (exact: the rate is held on the interval after a node) or only a null
+  // direction of the trapezoid's bank rows; it is fixed at the linearization's.
+  if (printed) b.AddEquality(entry(0.0, {{v.bank_rate(m), 1.0}}));
   // The error dynamics: the transcription's interval models about the
   // linearization trajectory, whose own defects they include, so that the
   // plan lin + dx is the model's prediction of the flight.
@@ -150,15 +170,17 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
     le({{sigma, -1.0}}, sigma_max + lin.x[k][models::kSigma]);
     // The bank stays on the reference's side of zero (see TrackingSettings);
     // the first node is the measured state and is left free.
-    if (settings.keep_reference_bank_sign && i > 0) {
+    if (settings.keep_reference_bank_sign && (i > 0 || printed)) {
       if (ref.x[k][models::kSigma] >= 0.0) {
         le({{sigma, -1.0}}, lin.x[k][models::kSigma]);
       } else {
         le({{sigma, 1.0}}, -lin.x[k][models::kSigma]);
       }
     }
-    le({{v.bank_rate(i), 1.0}}, rate_max - lin.u[k]);
-    le({{v.bank_rate(i), -1.0}}, rate_max + lin.u[k]);
+    if (!printed) {
+      le({{v.bank_rate(i), 1.0}}, rate_max - lin.u[k]);
+      le({{v.bank_rate(i), -1.0}}, rate_max + lin.u[k]);
+    }
   }
   Vector7 eps;
   for (int j = 0; j < 7; ++j) {
@@ -176,11 +198,14 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
     b.AddSecondOrderCone(cone);
   }
   // Running costs: c_i >= w dt (Q |dx_i|^2 + R du_i^2), as
-  // ||(c_i - 1, 2 sqrt(w dt Q) dx_i, 2 sqrt(w dt R) du_i)|| <= c_i + 1.
+  // ||(c_i - 1, 2 sqrt(w dt Q) dx_i, 2 sqrt(w dt R) du_i)|| <= c_i + 1;
+  // under the printed law c_i >= w dt (Q |dx_i|^2 + R dsigma_i^2), dx_i the
+  // six flight states.
   for (int i = 0; i < nodes; ++i) {
     const double w = (i == 0 || i == m ? 0.5 : 1.0) * dt;
     const double sq = 2.0 * std::sqrt(w * settings.state_weight);
-    const double sb = 2.0 * std::sqrt(w * settings.bank_state_weight);
+    const double sb =
+        2.0 * std::sqrt(w * (printed ? settings.control_weight : settings.bank_state_weight));
     // The bank-rate error is weighted in rad/s (the scaled rate divided by
     // the time unit), the states in the optimizer's dimensionless units.
     const double sr = 2.0 * std::sqrt(w * settings.control_weight) / s.time_s();
@@ -191,15 +216,16 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
       const double weight = j == models::kSigma ? sb : sq;
       cone.push_back(entry(weight * off[k][j], {{v.state(i, j), weight}}));
     }
-    cone.push_back(entry(sr * uoff[k], {{v.bank_rate(i), sr}}));
+    if (!printed) cone.push_back(entry(sr * uoff[k], {{v.bank_rate(i), sr}}));
     b.AddSecondOrderCone(cone);
   }
-  // Terminal cost c_T >= P |dx_M|^2.
+  // Terminal cost c_T >= P |dx_M|^2 (the printed law: the six flight states).
   {
     const double sp = 2.0 * std::sqrt(settings.terminal_weight);
     std::vector<socp::AffineExpression> cone{entry(1.0, {{terminal_cost, 1.0}}),
                                              entry(-1.0, {{terminal_cost, 1.0}})};
-    for (int j = 0; j < 7; ++j) cone.push_back(entry(sp * off.back()[j], {{v.state(m, j), sp}}));
+    for (int j = 0; j < (printed ? 6 : 7); ++j)
+      cone.push_back(entry(sp * off.back()[j], {{v.state(m, j), sp}}));
     b.AddSecondOrderCone(cone);
   }
   socp::AffineExpression objective;

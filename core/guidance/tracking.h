@@ -23,6 +23,18 @@
 //              ||dx_i ./ epsilon|| <= 1 (the state-error tolerance),
 // is solved as an SOCP through Corridor's solver (rotated-cone epigraphs of
 // the quadratic terms). Its bank history is applied on [t_k, t_k+1].
+//
+// That is Corridor's law (TrackingLaw::kCorridor). The printed law
+// (TrackingLaw::kPrinted, Problem 6.1 with the bank angle as the control) is
+// the same problem with these changes: the bank error dsigma_0 at the first
+// node is a decision (not the measured bank), the bank-rate bound and the
+// bank-rate weight are dropped, R weights the bank error (rad), Q and P
+// weight the six flight states only, and the bank-sign constraint (when on)
+// holds at the first node too:
+//   minimize   P |dx_M|^2 + sum_i w_i dt (Q |dx_i|^2 + R dsigma_i^2) + W sum_i s_i
+// (dx the six flight states). The bank rate stays in the transcription only
+// as the slope between the bank nodes; the last node's rate error, which no
+// constraint uses then, is fixed at zero.
 
 #include <optional>
 
@@ -41,7 +53,21 @@ namespace corridor::guidance {
 inline constexpr double kOfflineBankErrorMaxDeg = 40.0;
 inline constexpr double kOnlineBankErrorMaxDeg = 20.0;
 
+// Which tracking problem SolveTracking poses (see the header comment).
+enum class TrackingLaw { kCorridor, kPrinted };
+const char* ToString(TrackingLaw law);
+
+// The printed law's weights (Wang 2018, Section 6.5: P = 50 I, Q = I, R = 1),
+// in the units this law measures them in: the six flight states
+// dimensionless, the bank error in rad, the time dimensionless.
+inline constexpr double kPrintedTerminalWeight = 50.0;
+inline constexpr double kPrintedStateWeight = 1.0;
+inline constexpr double kPrintedControlWeight = 1.0;
+
 struct TrackingSettings {
+  // The tracking problem. ApplyTrackingLaw() sets it together with the law's
+  // weights; assigning it alone keeps the weights as they are.
+  TrackingLaw law = TrackingLaw::kCorridor;
   // P, with the states in the optimizer's dimensionless units and R on the
   // bank rate in rad/s (the seed's 50 I is in its own, unstated units). The
   // choice of 500 is measured in docs/guidance.md.
@@ -55,7 +81,9 @@ struct TrackingSettings {
   // bank is weighted 100 times lighter than the flight states; the
   // bank-error bound below keeps the correction small (docs/guidance.md).
   double bank_state_weight = 0.01;
-  double control_weight = 1.0;  // R = 1
+  // R: on the bank-rate error in rad/s (Corridor's law), on the bank error
+  // in rad (the printed law, which ignores bank_state_weight).
+  double control_weight = 1.0;
   // The state-error tolerance epsilon of the six flight states, in user units
   // (the bank entry is ignored: see bank_error_max_deg).
   scp::StateVectorSi error_tolerance = {20e3, 5.0, 5.0, 1000.0, 20.0, 30.0, 90.0};
@@ -103,6 +131,11 @@ struct TrackingSettings {
   std::string export_directory;
   void Validate() const;
 };
+
+// Sets settings.law and that law's weights: Corridor's (the defaults of
+// TrackingSettings: P 500, Q 1, bank Q 0.01, R 1) or the printed ones
+// (kPrinted*Weight); every other field is left as it is.
+void ApplyTrackingLaw(TrackingSettings& settings, TrackingLaw law);
 
 // `reference` resampled onto `intervals` equal steps over [t0, tf]: the
 // states by linear interpolation, and the bank rates by linear interpolation

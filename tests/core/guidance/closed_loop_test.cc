@@ -401,6 +401,100 @@ TEST(ClosedLoopSettingsParsing, OnlineStartFromTheInitialGuessBuildsTheGuessAsRe
   EXPECT_GT(std::abs(h_end - m.target.altitude_m), 100.0);
 }
 
+// The guidance seed mode (issue 20): every printed item at once, and any
+// explicit key over the preset.
+TEST(ClosedLoopSettingsParsing, SeedMethodSetsThePrintedGuidance) {
+  const scp::ScpSettings base;
+  const ClosedLoopSettings d;
+  EXPECT_EQ(d.method, GuidanceMethod::kCorridor);
+  EXPECT_EQ(d.tracking.law, TrackingLaw::kCorridor);
+  const ConfigNode seed = ConfigNode::LoadString("guidance:\n  method: seed\n", "g.yaml");
+  const ClosedLoopSettings s = ParseClosedLoopSettings(seed.Child("guidance"), base);
+  EXPECT_EQ(s.method, GuidanceMethod::kSeed);
+  EXPECT_EQ(s.tracking.law, TrackingLaw::kPrinted);
+  EXPECT_DOUBLE_EQ(s.tracking.terminal_weight, 50.0);
+  EXPECT_DOUBLE_EQ(s.tracking.state_weight, 1.0);
+  EXPECT_DOUBLE_EQ(s.tracking.control_weight, 1.0);
+  EXPECT_EQ(s.online_start, ClosedLoopSettings::OnlineStart::kInitialGuess);
+  ASSERT_TRUE(s.reference_proximal_weight.has_value());
+  EXPECT_EQ(*s.reference_proximal_weight, 0.0);
+  EXPECT_EQ(s.tracking.path_margin.heat_rate, 0.0);
+  EXPECT_EQ(s.tracking.path_margin.dynamic_pressure, 0.0);
+  EXPECT_EQ(s.tracking.path_margin.normal_load, 0.0);
+  EXPECT_FALSE(s.tracking.keep_reference_bank_sign);
+  EXPECT_EQ(s.reference_elastic_weight, 0.0);
+  EXPECT_EQ(s.recovery_iterations, 0);
+  EXPECT_FALSE(s.linearize_about_plan);
+  // What seed mode keeps: Corridor's bank-error bound (per mode), tolerance,
+  // path slack and the optimizer's settings.
+  EXPECT_FALSE(s.tracking.bank_error_max_deg.has_value());
+  EXPECT_EQ(s.tracking.error_tolerance, d.tracking.error_tolerance);
+  EXPECT_EQ(s.tracking.path_slack_weight, d.tracking.path_slack_weight);
+  EXPECT_EQ(s.reference.proximal_weight, base.proximal_weight);
+  EXPECT_STREQ(ToString(s.method), "seed");
+
+  // Explicit keys override the preset, whichever order they are written in.
+  const ConfigNode over = ConfigNode::LoadString(
+      "guidance:\n  terminal_weight: 7\n  method: seed\n  tracking_law: corridor\n"
+      "  keep_reference_bank_sign: true\n  recovery_iterations: 3\n"
+      "  path_margin: {normal_load: 0.02}\n  online_start: optimum\n",
+      "g.yaml");
+  const ClosedLoopSettings o = ParseClosedLoopSettings(over.Child("guidance"), base);
+  EXPECT_EQ(o.method, GuidanceMethod::kSeed);
+  EXPECT_EQ(o.tracking.law, TrackingLaw::kCorridor);
+  EXPECT_DOUBLE_EQ(o.tracking.terminal_weight, 7.0);
+  EXPECT_DOUBLE_EQ(o.tracking.bank_state_weight, 0.01);
+  EXPECT_TRUE(o.tracking.keep_reference_bank_sign);
+  EXPECT_EQ(o.recovery_iterations, 3);
+  EXPECT_DOUBLE_EQ(o.tracking.path_margin.normal_load, 0.02);
+  EXPECT_EQ(o.tracking.path_margin.heat_rate, 0.0);  // still the preset's
+  EXPECT_EQ(o.online_start, ClosedLoopSettings::OnlineStart::kOptimum);
+  EXPECT_EQ(o.reference_elastic_weight, 0.0);
+
+  // The printed law alone, with Corridor's other additions.
+  const ConfigNode law = ConfigNode::LoadString("guidance:\n  tracking_law: printed\n", "g.yaml");
+  const ClosedLoopSettings l = ParseClosedLoopSettings(law.Child("guidance"), base);
+  EXPECT_EQ(l.method, GuidanceMethod::kCorridor);
+  EXPECT_EQ(l.tracking.law, TrackingLaw::kPrinted);
+  EXPECT_DOUBLE_EQ(l.tracking.terminal_weight, 50.0);
+  EXPECT_TRUE(l.tracking.keep_reference_bank_sign);
+  EXPECT_DOUBLE_EQ(l.tracking.path_margin.heat_rate, 0.025);
+  EXPECT_EQ(l.recovery_iterations, 10);
+
+  for (const char* text : {"guidance:\n  method: printed\n", "guidance:\n  tracking_law: seed\n",
+                           "guidance:\n  tracking_law: printed\n  bank_state_weight: 1\n",
+                           "guidance:\n  method: seed\n  bank_state_weight: 1\n"}) {
+    const ConfigNode bad = ConfigNode::LoadString(text, "g.yaml");
+    try {
+      ParseClosedLoopSettings(bad.Child("guidance"), base);
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("g.yaml:"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("guidance."), std::string::npos) << e.what();
+    }
+  }
+}
+
+// Seed-mode offline guidance (the printed law, no margins, no bank-sign
+// constraint), built through the registry, flies the nominal mission to the
+// target.
+TEST_F(ClosedLoop, SeedModeOfflineGuidanceFliesTheNominalMission) {
+  const ConfigNode block =
+      ConfigNode::LoadString("guidance:\n  mode: offline\n  method: seed\n", "c.yaml");
+  const GuidanceSpec spec = ParseGuidance(block.Child("guidance"), GuidanceContext{*mission_});
+  const std::unique_ptr<Guidance> g = MakeGuidance(spec, *mission_);
+  const TrialOutcome o = g->Fly(Setup(""));
+  EXPECT_EQ(o.status, TrialStatus::kOk) << o.failure_reason;
+  // Measured: 18.4 m off the target, 0.9 m above it, margins +0.0038 (heat
+  // rate), +0.0006 (q), +0.0002 (n): without path margins the nominal flight
+  // rides the limits the reference rides.
+  ExpectReachesTarget(o, mission_->target, 200.0, 100.0);
+  EXPECT_GE(o.report.margin_heat_rate, -1e-3);
+  EXPECT_GE(o.report.margin_dynamic_pressure, -1e-3);
+  EXPECT_GE(o.report.margin_normal_load, -1e-3);
+  EXPECT_EQ(o.cycles.size(), 20u);
+}
+
 TEST(MissionChange, Table62Cases) {
   const mission::Target base;
   EXPECT_DOUBLE_EQ(NamedMissionChange("case1", base)->target.longitude_deg, 14.0);

@@ -4,10 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
+#include <cmath>
 
 #include "core/guidance/closed_loop.h"
 #include "core/plant/plant.h"
+#include "core/scp/transcription.h"
 #include "core/scp/verification.h"
 
 namespace corridor::guidance {
@@ -252,6 +256,152 @@ TEST_F(TrackingProblem, PathMarginTightensTheLinearizedLimits) {
   };
   EXPECT_GT(linearized_q_peak(a.plan), 0.97 * q_max);
   EXPECT_LE(linearized_q_peak(b.plan), 0.95 * q_max * (1.0 + 1e-6));
+}
+
+// The printed law (Problem 6.1 with the bank as the control) against a
+// second formulation of the same problem: with every inequality inactive
+// (limits and bounds far away) the QCQP is the equality-constrained LQ
+// problem. Its bank errors v = (dsigma_0, du_0 .. du_{M-1}) are eliminated
+// through the interval models by forward substitution, z_i = G_i v + h_i, and
+// the cost P |z_M|^2 + sum_i w_i dt (Q |z_i|^2 + R dsigma_i^2) (z the six
+// flight states) is minimized as a dense least-squares problem by QR. The
+// QCQP's plan must have that optimum's cost and banks.
+TEST_F(TrackingProblem, PrintedLawMatchesTheLeastSquaresSolutionOfItsLqProblem) {
+  const scp::NodeTrajectory grid =
+      Resample(*grid_, 0.0, mission_->flight_time_s, 40, scp::Discretization::kExact);
+  const int m = static_cast<int>(grid.size()) - 1;
+  TrackingSettings settings = Exact();
+  ApplyTrackingLaw(settings, TrackingLaw::kPrinted);
+  settings.bank_error_max_deg = 179.0;
+  settings.path_margin = {0.0, 0.0, 0.0};
+  settings.keep_reference_bank_sign = false;
+  for (double& e : settings.error_tolerance) e = 1e9;
+  mission::Limits loose = mission_->limits;
+  loose.heat_rate_W_m2 *= 100.0;
+  loose.dynamic_pressure_Pa *= 100.0;
+  loose.normal_load_g *= 100.0;
+  loose.bank_max_deg = 179.0;
+  const models::Vector7 x0 = Perturbed(0.3);
+  const TrackingResult r = SolveTracking(*model_, grid, x0, loose, settings);
+  ASSERT_TRUE(r.usable);
+  ASSERT_EQ(r.status, socp::Status::kOptimal);
+
+  const double dt = model_->scaling().TimeToScaled(grid.time_s[1] - grid.time_s[0]);
+  scp::DiscretizationOptions options;
+  options.kind = scp::Discretization::kExact;
+  options.linearize_rotation = true;
+  const std::vector<scp::IntervalDynamics> d =
+      scp::Discretize(*model_, grid.x, grid.u, dt, options);
+  const int n = m + 1;
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(7, n);
+  Eigen::VectorXd h = Eigen::VectorXd::Zero(7);
+  h.head(6) = (x0 - grid.x[0]).head(6);
+  g(models::kSigma, 0) = 1.0;
+  const double p = settings.terminal_weight, q = settings.state_weight,
+               rw = settings.control_weight;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(7 * (m + 1) + 6, n);
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(a.rows());
+  int row = 0;
+  auto add_rows = [&](int i) {
+    const double w = (i == 0 || i == m ? 0.5 : 1.0) * dt;
+    for (int j = 0; j < 7; ++j) {
+      const double sw = std::sqrt(w * (j == models::kSigma ? rw : q));
+      a.row(row) = sw * g.row(j);
+      c(row++) = sw * h(j);
+    }
+  };
+  add_rows(0);
+  for (int k = 0; k < m; ++k) {
+    const scp::IntervalDynamics& dk = d[static_cast<std::size_t>(k)];
+    const auto kk = static_cast<std::size_t>(k);
+    // The defect of the reference on the interval (its value at z = 0).
+    const models::Vector7 defect =
+        dk.to * grid.x[kk + 1] - dk.from * grid.x[kk] - dk.rate_from * grid.u[kk] - dk.affine;
+    Eigen::MatrixXd g_next = dk.from * g;
+    g_next.col(k + 1) += dk.rate_from;
+    Eigen::VectorXd h_next = dk.from * h - defect;
+    for (int j = 0; j < 7; ++j) {
+      g_next.row(j) /= dk.to(j, j);
+      h_next(j) /= dk.to(j, j);
+    }
+    g = g_next;
+    h = h_next;
+    add_rows(k + 1);
+  }
+  for (int j = 0; j < 6; ++j) {
+    a.row(row) = std::sqrt(p) * g.row(j);
+    c(row++) = std::sqrt(p) * h(j);
+  }
+  const Eigen::VectorXd v = a.colPivHouseholderQr().solve(-c);
+  const double lq_cost = (a * v + c).squaredNorm();
+
+  // The QCQP plan's cost, evaluated the same way from its states.
+  double plan_cost = 0.0;
+  for (int i = 0; i <= m; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const models::Vector7 z = r.plan.x[k] - grid.x[k];
+    const double w = (i == 0 || i == m ? 0.5 : 1.0) * dt;
+    plan_cost += w * (q * z.head(6).squaredNorm() + rw * z[models::kSigma] * z[models::kSigma]);
+    if (i == m) plan_cost += p * z.head(6).squaredNorm();
+  }
+  ASSERT_GT(lq_cost, 0.0);
+  // Measured: 1.5648347e-2 both, 7e-8 apart; the banks 4.6e-6 rad apart on
+  // a correction of up to 0.142 rad.
+  EXPECT_NEAR(plan_cost, lq_cost, 1e-6 * lq_cost);
+  // The LQ banks, node by node (dsigma_0 and then the held rates).
+  double dsigma = v(0), worst = 0.0, largest = 0.0;
+  for (int i = 0; i <= m; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (i > 0) dsigma += dt * v(i);
+    const double plan_dsigma = r.plan.x[k][models::kSigma] - grid.x[k][models::kSigma];
+    worst = std::max(worst, std::abs(plan_dsigma - dsigma));
+    largest = std::max(largest, std::abs(dsigma));
+  }
+  EXPECT_GT(largest, 1.0 * models::kDegToRad);  // the correction is not trivial
+  EXPECT_LT(worst, 1e-4 * largest);
+  // The inequalities were indeed inactive: the banks stay well inside 179 deg.
+  EXPECT_LT(largest, 90.0 * models::kDegToRad);
+}
+
+// Under the printed law the bank is the control, so the measured bank does
+// not enter the problem: 10 deg off the reference at the first node, the plan
+// is the one from the reference's bank. Corridor's law starts from it.
+TEST_F(TrackingProblem, PrintedLawIgnoresTheMeasuredBank) {
+  TrackingSettings printed = Exact();
+  ApplyTrackingLaw(printed, TrackingLaw::kPrinted);
+  models::Vector7 banked = Perturbed();
+  banked[models::kSigma] += 10.0 * models::kDegToRad;
+  const TrackingResult a = SolveTracking(*model_, *grid_, Perturbed(), mission_->limits, printed);
+  const TrackingResult b = SolveTracking(*model_, *grid_, banked, mission_->limits, printed);
+  ASSERT_TRUE(a.usable);
+  ASSERT_TRUE(b.usable);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.plan.size(); ++i)
+    worst = std::max(worst, std::abs(a.plan.x[i][models::kSigma] - b.plan.x[i][models::kSigma]));
+  EXPECT_LT(worst, 1e-3 * models::kDegToRad);
+  // The flight states still start from the measured state.
+  EXPECT_LT((b.plan.x.front() - banked).head(6).cwiseAbs().maxCoeff(), 1e-9);
+  const TrackingResult corridor = SolveTracking(*model_, *grid_, banked, mission_->limits, Exact());
+  ASSERT_TRUE(corridor.usable);
+  EXPECT_NEAR(corridor.plan.x.front()[models::kSigma], banked[models::kSigma], 1e-9);
+}
+
+TEST(TrackingSettings, LawsSetTheirWeights) {
+  TrackingSettings s;
+  EXPECT_EQ(s.law, TrackingLaw::kCorridor);
+  s.path_margin.heat_rate = 0.1;
+  ApplyTrackingLaw(s, TrackingLaw::kPrinted);
+  EXPECT_EQ(s.law, TrackingLaw::kPrinted);
+  EXPECT_DOUBLE_EQ(s.terminal_weight, 50.0);
+  EXPECT_DOUBLE_EQ(s.state_weight, 1.0);
+  EXPECT_DOUBLE_EQ(s.control_weight, 1.0);
+  EXPECT_DOUBLE_EQ(s.path_margin.heat_rate, 0.1);  // not the law's
+  ApplyTrackingLaw(s, TrackingLaw::kCorridor);
+  EXPECT_EQ(s.law, TrackingLaw::kCorridor);
+  EXPECT_DOUBLE_EQ(s.terminal_weight, 500.0);
+  EXPECT_DOUBLE_EQ(s.bank_state_weight, 0.01);
+  EXPECT_STREQ(ToString(TrackingLaw::kPrinted), "printed");
+  EXPECT_STREQ(ToString(TrackingLaw::kCorridor), "corridor");
 }
 
 TEST_F(TrackingProblem, RejectsALinearizationOffTheGrid) {
