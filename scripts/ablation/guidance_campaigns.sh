@@ -25,6 +25,8 @@ variants=(
   "seed-weights|terminal_weight: 50
 bank_state_weight: 1"
   "bank-error-20|bank_error_max_deg: 20"
+  "seed-law|tracking_law: printed"
+  "seed|method: seed"
 )
 if [[ $mode == offline ]]; then
   variants+=("linearize-about-plan|linearize_about_plan: true")
