@@ -1,7 +1,11 @@
 #!/usr/bin/python3
 """Campaign figures for docs/guidance.md and docs/ablation.md, read from stores.
 
-Usage: campaign_figures.py LABEL=STORE.h5 [LABEL=STORE.h5 ...]
+Usage: campaign_figures.py [--common-trials] LABEL=STORE.h5 [LABEL=STORE.h5 ...]
+
+--common-trials restricts every store to the trial indices stored in all of
+them (a campaign still running or stopped early against a complete one of
+the same seed and trial count: the same draws).
 
 Prints one Markdown table with a column per store. "Attainable" and
 "reachable" use the stored lift-up bounds (heat-rate margin >= 0, range
@@ -13,10 +17,36 @@ import h5py
 import numpy as np
 
 
-def figures(path):
+def trial_indices(path):
+    with h5py.File(path, "r") as f:
+        return set(int(i) for i in f["trials"]["trial_index"][:])
+
+
+class _Subset:
+    """A group's datasets restricted to the rows whose trial is kept."""
+
+    def __init__(self, group, keep):
+        self.group = group
+        self.rows = None if keep is None else np.isin(group["trial_index"][:], sorted(keep))
+
+    def __getitem__(self, name):
+        d = self.group[name]
+        return d if self.rows is None else _Rows(d, self.rows)
+
+
+class _Rows:
+    def __init__(self, dataset, rows):
+        self.dataset = dataset
+        self.rows = rows
+
+    def __getitem__(self, key):
+        return self.dataset[key][self.rows]
+
+
+def figures(path, keep=None):
     f = h5py.File(path, "r")
-    t = f["trials"]
-    c = f["cycles"]
+    t = _Subset(f["trials"], keep)
+    c = _Subset(f["cycles"], keep)
     mq = t["margin_heat_rate"][:]
     mp = t["margin_dynamic_pressure"][:]
     mn = t["margin_normal_load"][:]
@@ -33,6 +63,7 @@ def figures(path):
     n = len(miss)
     return {
         "trials": f"{n}",
+        "failed trials": f"{int(np.sum(t['status'][:] != 0))}",
         "all three limits held": f"{int(np.sum((mq >= 0) & (mp >= 0) & (mn >= 0)))}",
         "heat rate / q / n held": f"{int(np.sum(mq >= 0))} / {int(np.sum(mp >= 0))} / {int(np.sum(mn >= 0))}",
         "heat rate held where attainable": f"{int(np.sum((mq >= 0) & att))} of {int(np.sum(att))}",
@@ -49,10 +80,13 @@ def figures(path):
 
 
 def main():
-    cols = []
-    for arg in sys.argv[1:]:
-        label, path = arg.split("=", 1)
-        cols.append((label, figures(path)))
+    args = sys.argv[1:]
+    common = "--common-trials" in args
+    stores = [a.split("=", 1) for a in args if a != "--common-trials"]
+    keep = None
+    if common:
+        keep = set.intersection(*(trial_indices(path) for _, path in stores))
+    cols = [(label, figures(path, keep)) for label, path in stores]
     keys = list(cols[0][1].keys())
     print("| | " + " | ".join(label for label, _ in cols) + " |")
     print("|---|" + "---|" * len(cols))
