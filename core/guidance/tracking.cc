@@ -169,7 +169,8 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
     le({{sigma, 1.0}}, sigma_max - lin.x[k][models::kSigma]);
     le({{sigma, -1.0}}, sigma_max + lin.x[k][models::kSigma]);
     // The bank stays on the reference's side of zero (see TrackingSettings);
-    // the first node is the measured state and is left free.
+    // under Corridor's law the first node is the measured state and is left
+    // free, under the printed law its bank is a decision and is held too.
     if (settings.keep_reference_bank_sign && (i > 0 || printed)) {
       if (ref.x[k][models::kSigma] >= 0.0) {
         le({{sigma, -1.0}}, lin.x[k][models::kSigma]);
