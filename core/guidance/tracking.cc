@@ -135,17 +135,8 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   auto le = [&](std::initializer_list<std::pair<int, double>> terms, double rhs) {
     b.AddInequality(entry(-rhs, terms));
   };
-  // Initial error: the measured state; under the printed law the first
-  // node's bank is a decision, so only the six flight states are fixed.
-  const Vector7 e0 = x_now - lin.x[0];
-  for (int j = 0; j < (printed ? 6 : 7); ++j) b.AddEquality(entry(-e0[j], {{v.state(0, j), 1.0}}));
-  // Under the printed law the last node's bank rate enters no constraint
-  // (exact: the rate is held on the interval after a node) or only a null
-  // direction of the trapezoid's bank rows; it is fixed at the linearization's.
-  if (printed) b.AddEquality(entry(0.0, {{v.bank_rate(m), 1.0}}));
-  // The error dynamics: the transcription's interval models about the
-  // linearization trajectory, whose own defects they include, so that the
-  // plan lin + dx is the model's prediction of the flight.
+  // The linearization (interval models and path values), checked before
+  // anything is built from it.
   scp::DiscretizationOptions options;
   options.kind = settings.discretization;
   options.linearize_rotation = true;
@@ -158,6 +149,17 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
     failed.status = socp::Status::kNumericalError;
     return failed;
   }
+  // Initial error: the measured state; under the printed law the first
+  // node's bank is a decision, so only the six flight states are fixed.
+  const Vector7 e0 = x_now - lin.x[0];
+  for (int j = 0; j < (printed ? 6 : 7); ++j) b.AddEquality(entry(-e0[j], {{v.state(0, j), 1.0}}));
+  // Under the printed law the last node's bank rate enters no constraint
+  // (exact: the rate is held on the interval after a node) or only a null
+  // direction of the trapezoid's bank rows; it is fixed at the linearization's.
+  if (printed) b.AddEquality(entry(0.0, {{v.bank_rate(m), 1.0}}));
+  // The error dynamics: the transcription's interval models about the
+  // linearization trajectory, whose own defects they include, so that the
+  // plan lin + dx is the model's prediction of the flight.
   scp::AddDynamics(b, v, dynamics, options.kind, dt, about);
   // Orthant rows.
   const double lim[3] = {limits.heat_rate_W_m2 * (1.0 - settings.path_margin.heat_rate),
