@@ -483,7 +483,10 @@ TEST(ClosedLoopSettingsParsing, SeedMethodSetsThePrintedGuidance) {
 TEST_F(ClosedLoop, SeedModeOfflineGuidanceFliesTheNominalMission) {
   const ConfigNode block =
       ConfigNode::LoadString("guidance:\n  mode: offline\n  method: seed\n", "c.yaml");
-  const GuidanceSpec spec = ParseGuidance(block.Child("guidance"), GuidanceContext{*mission_});
+  const scp::ScpSettings optimizer =
+      scp::ParseScpSettings(ConfigNode::LoadFile(kMission).Child("optimizer"));
+  const GuidanceSpec spec =
+      ParseGuidance(block.Child("guidance"), GuidanceContext{*mission_, optimizer});
   const std::unique_ptr<Guidance> g = MakeGuidance(spec, *mission_);
   const TrialOutcome o = g->Fly(Setup(""));
   EXPECT_EQ(o.status, TrialStatus::kOk) << o.failure_reason;
