@@ -155,9 +155,13 @@ TEST(MissionFile, AFreeFinalTimeMissionRefusesWhatItsOptimizerCannotDo) {
       ErrorOf([&] { LoadMissionFile(with("free-trust.yaml", "  algorithm: trust-region")); });
   EXPECT_NE(trust.find("optimizer.algorithm"), std::string::npos) << trust;
   EXPECT_NE(trust.find("basic"), std::string::npos) << trust;
-  const std::string seed = ErrorOf(
-      [&] { LoadMissionFile(with("free-seed.yaml", "  algorithm: basic\n  method: seed")); });
-  EXPECT_NE(seed.find("optimizer.discretization"), std::string::npos) << seed;
+  const std::string exact = "  discretization: exact";
+  ASSERT_NE(text.find(exact), std::string::npos);
+  std::string trapezoid_text = text;
+  trapezoid_text.replace(trapezoid_text.find(exact), exact.size(), "  discretization: trapezoid");
+  const std::string trapezoid =
+      ErrorOf([&] { LoadMissionFile(Write("free-trapezoid.yaml", trapezoid_text)); });
+  EXPECT_NE(trapezoid.find("optimizer.discretization"), std::string::npos) << trapezoid;
   const std::string accelerated = ErrorOf([&] {
     LoadMissionFile(with("free-accel.yaml", "  algorithm: basic\n  step_acceleration: true"));
   });

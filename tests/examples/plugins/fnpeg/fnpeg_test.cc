@@ -21,8 +21,7 @@ namespace {
 const std::string kMission = std::string(CORRIDOR_SOURCE_DIR) + "/configs/missions/rlv-entry.yaml";
 
 std::string Library() {
-  return (std::filesystem::path(CORRIDOR_BINARY).parent_path() / "plugins" /
-          "libcorridor_fnpeg.so")
+  return (std::filesystem::path(CORRIDOR_BINARY).parent_path() / "plugins" / "libcorridor_fnpeg.so")
       .string();
 }
 
@@ -38,8 +37,9 @@ class Fnpeg : public ::testing::Test {
     const std::string text = "guidance:\n  mode: plugin\n  library: " + Library() +
                              "\n  cycles: 40\n  settings: " + settings + "\n";
     const scp::ScpSettings optimizer;
-    const GuidanceSpec spec = ParseGuidance(
-        ConfigNode::LoadString(text, "campaign.yaml").Child("guidance"), {*mission_, optimizer, "/"});
+    const GuidanceSpec spec =
+        ParseGuidance(ConfigNode::LoadString(text, "campaign.yaml").Child("guidance"),
+                      {*mission_, optimizer, "/"});
     return MakeGuidance(spec, *mission_);
   }
   static TrialSetup Nominal() {
@@ -59,8 +59,7 @@ TEST_F(Fnpeg, TheNominalFlightReachesTheTarget) {
   ASSERT_EQ(o.status, TrialStatus::kOk) << o.failure_reason;
   EXPECT_EQ(o.cycles.size(), 40u);
   EXPECT_LT(o.report.miss_distance_m, 5e3);
-  EXPECT_DOUBLE_EQ(o.trajectory.StateAt(o.trajectory.size() - 1).time_s,
-                   mission_->flight_time_s);
+  EXPECT_DOUBLE_EQ(o.trajectory.StateAt(o.trajectory.size() - 1).time_s, mission_->flight_time_s);
 }
 
 // Until the first heat pulse is past the bank is initial_bank_deg: 0 holds
