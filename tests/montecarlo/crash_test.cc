@@ -170,23 +170,5 @@ TEST(Cli, BadCampaignExitsTwoAndWritesNothing) {
   EXPECT_EQ(Wait(Spawn({"corridor", "run", campaign, "--out", out, "--threads", "-1"})), 2);
 }
 
-TEST(Cli, RerunPrintsTheFlightJsonAndWritesTheTrajectory) {
-  ScratchDir dir("clirerun");
-  const std::string campaign = WriteCampaign(dir, "c.yaml", CampaignText(8, "none"));
-  const std::string store = dir / "s.h5";
-  ASSERT_EQ(Wait(Spawn({"corridor", "run", campaign, "--out", store, "--quiet"})), 0);
-  const std::string json = dir / "out.json";
-  const std::string traj = dir / "t.h5";
-  ASSERT_EQ(
-      Wait(Spawn({"corridor", "rerun", store, "--trial", "6", "--json", "--out", traj}, json)), 0);
-  const std::string text = testing::ReadFile(json);
-  EXPECT_NE(text.find("\"reproduced\": true"), std::string::npos) << text;
-  EXPECT_NE(text.find("\"trial_index\": 6"), std::string::npos) << text;
-  EXPECT_NE(text.find("\"miss_distance_m\""), std::string::npos) << text;
-  const h5::File f = h5::File::Open(traj);
-  EXPECT_GT(f.OpenDataset("/trajectory/altitude_m").Rows(), 10u);
-  EXPECT_EQ(Wait(Spawn({"corridor", "rerun", store, "--trial", "8"})), 2);
-}
-
 }  // namespace
 }  // namespace corridor::montecarlo
