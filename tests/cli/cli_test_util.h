@@ -247,6 +247,25 @@ inline double GreatCircle_m(double radius_m, double lon1_deg, double lat1_deg, d
 
 // Expects a bad-input failure: exit code 2, nothing on stdout, and every
 // string of `mentions` on stderr.
+// Writes into `dir` a coarse copy of the shipped mission (m.yaml, 20 s
+// output steps) and the campaign `name`: `trials` open-loop trials at the
+// constant bank `bank_deg`, density drawn uniform within +-5 % (seed 7), no
+// trajectories retained; flies it into `store` and returns the run.
+inline RunResult RunOpenLoopCampaign(const ScratchDir& dir, const std::string& name,
+                                     const std::string& bank_deg, int trials,
+                                     const std::string& store) {
+  WriteText(dir.File("m.yaml"),
+            ReplaceLine(ReadText(MissionPath()), "  output_step_s: 1.0", "  output_step_s: 20.0"));
+  std::string text = "mission: m.yaml\nguidance: {mode: open-loop, bank_deg: ";
+  text.append(bank_deg).append("}\ntrials: ").append(std::to_string(trials));
+  text.append(
+      "\nseed: 7\ndispersions:\n  sampling: pseudo_random\n"
+      "  density: {distribution: uniform, min: -5, max: 5, unit: percent}\n"
+      "retention: none\n");
+  WriteText(dir.File(name), text);
+  return RunCorridor({"run", dir.File(name), "--out", store, "--quiet"});
+}
+
 inline void ExpectBadInput(const RunResult& r, std::initializer_list<std::string> mentions) {
   EXPECT_EQ(r.exit_code, 2) << r;
   EXPECT_EQ(r.out, "") << r;

@@ -17,17 +17,8 @@ class CompareCommand : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new ScratchDir();
-    WriteText(dir_->File("m.yaml"), ReplaceLine(ReadText(MissionPath()), "  output_step_s: 1.0",
-                                                "  output_step_s: 20.0"));
     for (const std::string bank : {"20", "25"}) {
-      std::string text = "mission: m.yaml\nguidance: {mode: open-loop, bank_deg: ";
-      text.append(bank).append(
-          "}\ntrials: 12\nseed: 7\ndispersions:\n  sampling: pseudo_random\n"
-          "  density: {distribution: uniform, min: -5, max: 5, unit: percent}\n"
-          "retention: none\n");
-      WriteText(dir_->File("c" + bank + ".yaml"), text);
-      const RunResult r =
-          RunCorridor({"run", dir_->File("c" + bank + ".yaml"), "--out", Store(bank), "--quiet"});
+      const RunResult r = RunOpenLoopCampaign(*dir_, "c" + bank + ".yaml", bank, 12, Store(bank));
       ASSERT_EQ(r.exit_code, 0) << r;
     }
   }

@@ -18,15 +18,8 @@ namespace {
 
 TEST(ReportCommand, WritesTheReportWithClosedFormConfidenceBounds) {
   ScratchDir dir;
-  WriteText(dir.File("m.yaml"),
-            ReplaceLine(ReadText(MissionPath()), "  output_step_s: 1.0", "  output_step_s: 20.0"));
-  WriteText(dir.File("c.yaml"),
-            "mission: m.yaml\nguidance: {mode: open-loop, bank_deg: 20}\ntrials: 12\nseed: 7\n"
-            "dispersions:\n  sampling: pseudo_random\n"
-            "  density: {distribution: uniform, min: -5, max: 5, unit: percent}\n"
-            "retention: none\n");
   const std::string store = dir.File("s.h5");
-  ASSERT_EQ(RunCorridor({"run", dir.File("c.yaml"), "--out", store, "--quiet"}).exit_code, 0);
+  ASSERT_EQ(RunOpenLoopCampaign(dir, "c.yaml", "20", 12, store).exit_code, 0);
   const std::string out = dir.File("report");
   const RunResult r = RunCorridor({"report", store, "--out", out});
   ASSERT_EQ(r.exit_code, 0) << r;

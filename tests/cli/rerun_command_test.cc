@@ -13,15 +13,8 @@ namespace {
 
 TEST(RerunCommand, PrintsTheFlightJsonAndWritesTheTrajectory) {
   ScratchDir dir;
-  WriteText(dir.File("m.yaml"),
-            ReplaceLine(ReadText(MissionPath()), "  output_step_s: 1.0", "  output_step_s: 20.0"));
-  WriteText(dir.File("c.yaml"),
-            "mission: m.yaml\nguidance: {mode: open-loop, bank_deg: 40}\ntrials: 8\nseed: 7\n"
-            "dispersions:\n  sampling: pseudo_random\n"
-            "  density: {distribution: uniform, min: -5, max: 5, unit: percent}\n"
-            "retention: none\n");
   const std::string store = dir.File("s.h5");
-  ASSERT_EQ(RunCorridor({"run", dir.File("c.yaml"), "--out", store, "--quiet"}).exit_code, 0);
+  ASSERT_EQ(RunOpenLoopCampaign(dir, "c.yaml", "40", 8, store).exit_code, 0);
   const std::string traj = dir.File("t.h5");
   const RunResult r = RunCorridor({"rerun", store, "--trial", "6", "--json", "--out", traj});
   ASSERT_EQ(r.exit_code, 0) << r;

@@ -19,22 +19,15 @@ namespace corridor::montecarlo {
 namespace {
 
 using testing::CampaignText;
+using testing::QuietRunOptions;
 using testing::ScratchDir;
 using testing::WriteCampaign;
-
-RunOptions Options(const std::string& out, int threads) {
-  RunOptions o;
-  o.out_path = out;
-  o.threads = threads;
-  o.progress = false;
-  return o;
-}
 
 TEST(Rerun, ReproducesAStoredTrialBitForBit) {
   ScratchDir dir("rerun");
   const CampaignConfig c =
       LoadCampaign(WriteCampaign(dir, "c.yaml", CampaignText(12, "{every: 5}", "sobol")));
-  RunCampaign(c, Options(dir / "s.h5", 2));
+  RunCampaign(c, QuietRunOptions(dir / "s.h5", 2));
   // The store alone: the campaign and mission files are gone.
   std::filesystem::remove(dir / "c.yaml");
   std::filesystem::remove(dir / "mission.yaml");
@@ -73,7 +66,7 @@ TEST(Rerun, ATableVehicleStoreRerunsWithoutItsTables) {
   // Stopped after 3 trials; a changed table refuses the resume.
   static volatile std::sig_atomic_t stop = 0;
   stop = 0;
-  RunOptions o = Options(dir / "s.h5", 1);
+  RunOptions o = QuietRunOptions(dir / "s.h5", 1);
   o.stop = &stop;
   o.on_commit = [](std::int64_t committed) {
     if (committed >= 3) stop = 1;
@@ -81,7 +74,7 @@ TEST(Rerun, ATableVehicleStoreRerunsWithoutItsTables) {
   EXPECT_FALSE(RunCampaign(c, o).complete);
   const std::string cl = testing::ReadFile(dir / "vehicles/rlv/cl.csv");
   testing::WriteFile(dir / "vehicles/rlv/cl.csv", "# edited\n" + cl);
-  RunOptions resume = Options(dir / "s.h5", 2);
+  RunOptions resume = QuietRunOptions(dir / "s.h5", 2);
   resume.resume = true;
   EXPECT_THROW(RunCampaign(LoadCampaign(dir / "c.yaml"), resume), InputError);
   testing::WriteFile(dir / "vehicles/rlv/cl.csv", cl);

@@ -18,21 +18,14 @@ namespace {
 
 using testing::CampaignText;
 using testing::ExpectSameStore;
+using testing::QuietRunOptions;
 using testing::ScratchDir;
 using testing::WriteCampaign;
-
-RunOptions Options(const std::string& out, int threads) {
-  RunOptions o;
-  o.out_path = out;
-  o.threads = threads;
-  o.progress = false;
-  return o;
-}
 
 TEST(Runner, StoreFollowsTheSchema) {
   ScratchDir dir("schema");
   const CampaignConfig c = LoadCampaign(WriteCampaign(dir, "c.yaml", CampaignText(24)));
-  const RunResult r = RunCampaign(c, Options(dir / "s.h5", 2));
+  const RunResult r = RunCampaign(c, QuietRunOptions(dir / "s.h5", 2));
   EXPECT_TRUE(r.complete);
   EXPECT_EQ(r.trials_stored, 24);
   EXPECT_EQ(r.trials_flown, 24);
@@ -86,8 +79,8 @@ TEST(Runner, OneAndTwoThreadsGiveIdenticalStores) {
   ScratchDir dir("threads");
   const CampaignConfig c =
       LoadCampaign(WriteCampaign(dir, "c.yaml", CampaignText(40, "{every: 3}", "latin_hypercube")));
-  RunCampaign(c, Options(dir / "one.h5", 1));
-  RunCampaign(c, Options(dir / "two.h5", 2));
+  RunCampaign(c, QuietRunOptions(dir / "one.h5", 1));
+  RunCampaign(c, QuietRunOptions(dir / "two.h5", 2));
   ExpectSameStore(dir / "one.h5", dir / "two.h5");
 }
 
@@ -95,7 +88,7 @@ TEST(Runner, TrialsOverrideAndWorstRetention) {
   ScratchDir dir("worst");
   const CampaignConfig c = LoadCampaign(
       WriteCampaign(dir, "c.yaml", CampaignText(100, "{worst: 3, metric: miss_distance_m}")));
-  RunOptions o = Options(dir / "w.h5", 2);
+  RunOptions o = QuietRunOptions(dir / "w.h5", 2);
   o.trials = 30;
   o.window = 4;  // a small window exercises the back-pressure path
   const RunResult r = RunCampaign(c, o);
@@ -119,10 +112,10 @@ TEST(Runner, StoppedRunResumesToTheUninterruptedStore) {
   ScratchDir dir("resume");
   const std::string campaign = WriteCampaign(dir, "c.yaml", CampaignText(60, "all"));
   const CampaignConfig c = LoadCampaign(campaign);
-  RunCampaign(c, Options(dir / "full.h5", 2));
+  RunCampaign(c, QuietRunOptions(dir / "full.h5", 2));
 
   volatile std::sig_atomic_t stop = 0;
-  RunOptions o = Options(dir / "part.h5", 2);
+  RunOptions o = QuietRunOptions(dir / "part.h5", 2);
   o.stop = &stop;
   o.on_commit = [&stop](std::int64_t committed) {
     if (committed >= 17) stop = SIGINT;
@@ -139,7 +132,7 @@ TEST(Runner, StoppedRunResumesToTheUninterruptedStore) {
     EXPECT_EQ(info.trials_stored, first.trials_stored);
   }
 
-  RunOptions again = Options(dir / "part.h5", 1);
+  RunOptions again = QuietRunOptions(dir / "part.h5", 1);
   again.resume = true;
   const RunResult second = RunCampaign(c, again);
   EXPECT_TRUE(second.complete);
@@ -154,7 +147,7 @@ TEST(Runner, ResumeRefusesAChangedCampaign) {
   ScratchDir dir("changed");
   const CampaignConfig c = LoadCampaign(WriteCampaign(dir, "c.yaml", CampaignText(30)));
   volatile std::sig_atomic_t stop = 0;
-  RunOptions o = Options(dir / "s.h5", 1);
+  RunOptions o = QuietRunOptions(dir / "s.h5", 1);
   o.stop = &stop;
   o.on_commit = [&stop](std::int64_t committed) {
     if (committed >= 5) stop = SIGTERM;
@@ -162,7 +155,7 @@ TEST(Runner, ResumeRefusesAChangedCampaign) {
   RunCampaign(c, o);
   const CampaignConfig changed = LoadCampaign(
       WriteCampaign(dir, "c.yaml", CampaignText(30, "{every: 4}", "pseudo_random", 8)));
-  RunOptions again = Options(dir / "s.h5", 1);
+  RunOptions again = QuietRunOptions(dir / "s.h5", 1);
   again.resume = true;
   EXPECT_THROW(RunCampaign(changed, again), InputError);
   again.trials = 31;
@@ -175,8 +168,8 @@ TEST(Runner, ResumeRefusesAChangedCampaign) {
 TEST(Runner, BadOutputPathWritesNothing) {
   ScratchDir dir("badout");
   const CampaignConfig c = LoadCampaign(WriteCampaign(dir, "c.yaml", CampaignText(5)));
-  EXPECT_THROW(RunCampaign(c, Options(dir / "missing/s.h5", 1)), InputError);
-  RunOptions o = Options(dir / "s.h5", 1);
+  EXPECT_THROW(RunCampaign(c, QuietRunOptions(dir / "missing/s.h5", 1)), InputError);
+  RunOptions o = QuietRunOptions(dir / "s.h5", 1);
   o.resume = true;  // nothing to resume
   EXPECT_THROW(RunCampaign(c, o), InputError);
   EXPECT_FALSE(std::filesystem::exists(dir / "s.h5"));

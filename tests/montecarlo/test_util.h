@@ -13,6 +13,7 @@
 
 #include "core/h5/h5.h"
 #include "montecarlo/record.h"
+#include "montecarlo/runner.h"
 
 namespace corridor::montecarlo::testing {
 
@@ -82,6 +83,15 @@ inline std::string CampaignText(int trials, const std::string& retention = "{eve
     << "  cd: {distribution: uniform, min: -5, max: 5, unit: percent}\n"
     << "retention: " << retention << "\n";
   return s.str();
+}
+
+// Run options writing to `out` on `threads` threads, without progress output.
+inline RunOptions QuietRunOptions(const std::string& out, int threads) {
+  RunOptions o;
+  o.out_path = out;
+  o.threads = threads;
+  o.progress = false;
+  return o;
 }
 
 inline std::string WriteCampaign(const ScratchDir& dir, const std::string& name,
