@@ -10,7 +10,6 @@
 
 #include "core/common/error.h"
 #include "core/scp/units.h"
-#include "core/solver/cbf.h"
 #include "core/solver/problem_builder.h"
 
 namespace corridor::scp {
@@ -295,12 +294,7 @@ ScpResult OptimizeFreeFinalTime(const models::EntryModel& model, const ScpProble
       }
       if (!settings.export_directory.empty()) {
         std::filesystem::create_directories(settings.export_directory);
-        socp::WriteCbfFile(
-            socp::FromProblem(sp.problem),
-            widening == 1.0 && reach_scale == 1.0
-                ? fmt::format("{}/iteration_{:03d}.cbf", settings.export_directory, k)
-                : fmt::format("{}/iteration_{:03d}_widened_{:g}_reach_{:g}.cbf",
-                              settings.export_directory, k, widening, reach_scale));
+        detail::ExportSubproblem(sp.problem, settings.export_directory, k, widening, reach_scale);
       }
       socp::Solver solver(sp.problem, settings.solver);
       sol = solver.Solve();

@@ -986,15 +986,11 @@ struct ScpOptimizer::State {
     }
     double widening = 1.0;
     double reach_scale = 1.0;
-    for (int attempt = 0;; ++attempt) {
+    for (;;) {
       tr.set_terminal_reach_scale(reach_scale);
       const socp::Problem prob = tr.Build(ref, box * (radius_scale * widening));
       if (!settings.export_directory.empty()) {
-        socp::WriteCbfFile(
-            socp::FromProblem(prob),
-            attempt == 0 ? fmt::format("{}/iteration_{:03d}.cbf", settings.export_directory, k)
-                         : fmt::format("{}/iteration_{:03d}_widened_{:g}_reach_{:g}.cbf",
-                                       settings.export_directory, k, widening, reach_scale));
+        detail::ExportSubproblem(prob, settings.export_directory, k, widening, reach_scale);
       }
       if (!solver) {
         solver = std::make_unique<socp::Solver>(prob, settings.solver);

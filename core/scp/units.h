@@ -1,12 +1,18 @@
 #pragma once
 // Private to core/scp: the unit conversions, constants, node bounds,
-// solve accounting and the infeasibility retry schedule that the fixed-time
-// optimizer (scp.cc) and the free-final-time optimizer (free_time.cc) share.
+// solve accounting, the infeasibility retry schedule and the subproblem export
+// that the fixed-time optimizer (scp.cc) and the free-final-time optimizer
+// (free_time.cc) share.
+
+#include <fmt/format.h>
+
+#include <string>
 
 #include "core/models/entry_dynamics.h"
 #include "core/models/planet.h"
 #include "core/scp/scp.h"
 #include "core/scp/transcription.h"
+#include "core/solver/cbf.h"
 #include "core/solver/problem_builder.h"
 #include "core/solver/socp.h"
 
@@ -101,6 +107,18 @@ inline bool RecordSolve(const socp::Result& sol, ScpResult& result, IterationRec
   rec.solver_time_s += sol.solve_time_s + sol.setup_time_s;
   return sol.status == socp::Status::kPrimalInfeasible ||
          sol.status == socp::Status::kPrimalInfeasibleInaccurate;
+}
+
+// Writes subproblem `problem` of iteration `k` as CBF into `directory`
+// (which must exist): iteration_<k>.cbf for the first attempt (widening and
+// reach scale both 1), iteration_<k>_widened_<w>_reach_<r>.cbf for a retry.
+inline void ExportSubproblem(const socp::Problem& problem, const std::string& directory, int k,
+                             double widening, double reach_scale) {
+  socp::WriteCbfFile(socp::FromProblem(problem),
+                     widening == 1.0 && reach_scale == 1.0
+                         ? fmt::format("{}/iteration_{:03d}.cbf", directory, k)
+                         : fmt::format("{}/iteration_{:03d}_widened_{:g}_reach_{:g}.cbf", directory,
+                                       k, widening, reach_scale));
 }
 
 // The schedule of an infeasible subproblem's retries: the trust region is
