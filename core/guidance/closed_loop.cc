@@ -9,21 +9,42 @@
 #include <utility>
 
 #include "core/common/error.h"
+#include "core/guidance/settings_ranges.h"
 #include "core/scp/free_time.h"
 #include "core/scp/verification.h"
 
 namespace corridor::guidance {
 
+namespace {
+
+constexpr ClosedLoopIntegerSetting kIntegerSettings[] = {
+    {"cycles", &ClosedLoopSettings::cycles, 1, 1000},
+    {"intervals_per_cycle", &ClosedLoopSettings::intervals_per_cycle, 1, 1000},
+    {"recovery_iterations", &ClosedLoopSettings::recovery_iterations, 0, 100},
+};
+
+constexpr ClosedLoopRealSetting kRealSettings[] = {
+    {"reference_elastic_weight", &ClosedLoopSettings::reference_elastic_weight, 0.0, 1e9},
+};
+
+constexpr ClosedLoopOptionalSetting kOptionalSettings[] = {
+    {"reference_proximal_weight", &ClosedLoopSettings::reference_proximal_weight, 0.0, 1e6},
+};
+
+}  // namespace
+
+std::span<const ClosedLoopIntegerSetting> ClosedLoopIntegerSettings() { return kIntegerSettings; }
+std::span<const ClosedLoopRealSetting> ClosedLoopRealSettings() { return kRealSettings; }
+std::span<const ClosedLoopOptionalSetting> ClosedLoopOptionalSettings() {
+  return kOptionalSettings;
+}
+
 void ClosedLoopSettings::Validate() const {
-  if (cycles < 1 || cycles > 1000)
-    throw ApiError("ClosedLoopSettings: cycles must be in [1, 1000]");
-  if (intervals_per_cycle < 1 || intervals_per_cycle > 1000) {
-    throw ApiError("ClosedLoopSettings: intervals_per_cycle must be in [1, 1000]");
-  }
-  if (!(reference_elastic_weight >= 0.0))
-    throw ApiError("ClosedLoopSettings: reference_elastic_weight must be >= 0");
-  if (recovery_iterations < 0 || recovery_iterations > 100)
-    throw ApiError("ClosedLoopSettings: recovery_iterations must be in [0, 100]");
+  for (const ClosedLoopIntegerSetting& d : kIntegerSettings)
+    CheckSetting("ClosedLoopSettings", *this, d);
+  for (const ClosedLoopRealSetting& d : kRealSettings) CheckSetting("ClosedLoopSettings", *this, d);
+  for (const ClosedLoopOptionalSetting& d : kOptionalSettings)
+    CheckSetting("ClosedLoopSettings", *this, d);
   tracking.Validate();
   reference.Validate();
 }
@@ -45,28 +66,23 @@ void ApplySeedMethod(ClosedLoopSettings& s) {
 }
 
 ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::ScpSettings& base) {
-  node.ExpectOnly({"mode",
-                   "method",
-                   "tracking_law",
-                   "cycles",
-                   "intervals_per_cycle",
-                   "terminal_weight",
-                   "state_weight",
-                   "bank_state_weight",
-                   "control_weight",
-                   "error_tolerance",
-                   "bank_error_max_deg",
-                   "path_slack_weight",
-                   "export_directory",
-                   "objective",
-                   "bank_deg",
-                   "linearize_about_plan",
-                   "keep_reference_bank_sign",
-                   "path_margin",
-                   "reference_elastic_weight",
-                   "recovery_iterations",
-                   "online_start",
-                   "reference_proximal_weight"});
+  std::vector<std::string> keys = {"mode",
+                                   "method",
+                                   "tracking_law",
+                                   "error_tolerance",
+                                   "export_directory",
+                                   "objective",
+                                   "bank_deg",
+                                   "linearize_about_plan",
+                                   "keep_reference_bank_sign",
+                                   "path_margin",
+                                   "online_start"};
+  for (const ClosedLoopIntegerSetting& d : kIntegerSettings) keys.emplace_back(d.key);
+  for (const ClosedLoopRealSetting& d : kRealSettings) keys.emplace_back(d.key);
+  for (const ClosedLoopOptionalSetting& d : kOptionalSettings) keys.emplace_back(d.key);
+  for (const TrackingRealSetting& d : TrackingRealSettings()) keys.emplace_back(d.key);
+  for (const TrackingOptionalSetting& d : TrackingOptionalSettings()) keys.emplace_back(d.key);
+  node.ExpectOnly(keys);
   ClosedLoopSettings s;
   s.reference = base;
   if (node.Has("method") && node.GetEnum("method", {"corridor", "seed"}) == "seed") {
@@ -77,48 +93,31 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
                                      ? TrackingLaw::kPrinted
                                      : TrackingLaw::kCorridor);
   }
-  s.cycles = static_cast<int>(node.GetIntIn("cycles", 1, 1000, s.cycles));
-  s.intervals_per_cycle =
-      static_cast<int>(node.GetIntIn("intervals_per_cycle", 1, 1000, s.intervals_per_cycle));
-  s.tracking.terminal_weight =
-      node.GetDoubleIn("terminal_weight", 0.0, 1e9, s.tracking.terminal_weight);
-  s.tracking.state_weight = node.GetDoubleIn("state_weight", 0.0, 1e9, s.tracking.state_weight);
+  for (const ClosedLoopIntegerSetting& d : kIntegerSettings) ReadSetting(node, d, s);
+  for (const ClosedLoopRealSetting& d : kRealSettings) ReadSetting(node, d, s);
+  for (const ClosedLoopOptionalSetting& d : kOptionalSettings) ReadSetting(node, d, s);
   if (node.Has("bank_state_weight") && s.tracking.law == TrackingLaw::kPrinted) {
     node.FailAt("bank_state_weight",
                 "no bank_state_weight under the printed tracking law (the bank is its control: "
                 "control_weight is R on the bank error)");
   }
-  s.tracking.bank_state_weight =
-      node.GetDoubleIn("bank_state_weight", 0.0, 1e9, s.tracking.bank_state_weight);
-  s.tracking.control_weight =
-      node.GetDoubleIn("control_weight", 1e-12, 1e9, s.tracking.control_weight);
-  if (node.Has("bank_error_max_deg")) {
-    s.tracking.bank_error_max_deg =
-        node.GetDoubleIn("bank_error_max_deg", 1e-3, 180.0, kOnlineBankErrorMaxDeg);
-  }
-  s.tracking.path_slack_weight =
-      node.GetDoubleIn("path_slack_weight", 1e-6, 1e12, s.tracking.path_slack_weight);
+  for (const TrackingRealSetting& d : TrackingRealSettings()) ReadSetting(node, d, s.tracking);
+  for (const TrackingOptionalSetting& d : TrackingOptionalSettings())
+    ReadSetting(node, d, s.tracking);
   s.tracking.export_directory = node.GetString("export_directory", "");
   s.linearize_about_plan = node.GetBool("linearize_about_plan", s.linearize_about_plan);
-  s.reference_elastic_weight =
-      node.GetDoubleIn("reference_elastic_weight", 0.0, 1e9, s.reference_elastic_weight);
-  s.recovery_iterations =
-      static_cast<int>(node.GetIntIn("recovery_iterations", 0, 100, s.recovery_iterations));
   if (node.Has("online_start")) {
     s.online_start = node.GetEnum("online_start", {"optimum", "initial-guess"}) == "optimum"
                          ? ClosedLoopSettings::OnlineStart::kOptimum
                          : ClosedLoopSettings::OnlineStart::kInitialGuess;
   }
-  if (node.Has("reference_proximal_weight")) {
-    s.reference_proximal_weight = node.GetDoubleIn("reference_proximal_weight", 0.0, 1e6, 0.0);
-  }
   if (node.Has("path_margin")) {
     const ConfigNode pm = node.Child("path_margin");
-    pm.ExpectOnly({"heat_rate", "dynamic_pressure", "normal_load"});
-    auto& m = s.tracking.path_margin;
-    m.heat_rate = pm.GetDoubleIn("heat_rate", 0.0, 0.5, m.heat_rate);
-    m.dynamic_pressure = pm.GetDoubleIn("dynamic_pressure", 0.0, 0.5, m.dynamic_pressure);
-    m.normal_load = pm.GetDoubleIn("normal_load", 0.0, 0.5, m.normal_load);
+    std::vector<std::string> margin_keys;
+    for (const PathMarginSetting& d : PathMarginSettings()) margin_keys.emplace_back(d.key);
+    pm.ExpectOnly(margin_keys);
+    for (const PathMarginSetting& d : PathMarginSettings())
+      ReadSetting(pm, d, s.tracking.path_margin);
   }
   s.tracking.keep_reference_bank_sign =
       node.GetBool("keep_reference_bank_sign", s.tracking.keep_reference_bank_sign);
@@ -129,8 +128,8 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
     const char* names[7] = {"altitude_m",      "longitude_deg", "latitude_deg", "speed_m_s",
                             "flight_path_deg", "heading_deg",   "bank_deg"};
     for (std::size_t j = 0; j < 7; ++j) {
-      s.tracking.error_tolerance[j] =
-          e.GetDoubleIn(names[j], 1e-9, 1e9, s.tracking.error_tolerance[j]);
+      s.tracking.error_tolerance[j] = e.GetDoubleIn(
+          names[j], kErrorToleranceMin, kErrorToleranceMax, s.tracking.error_tolerance[j]);
     }
   }
   if (node.Has("objective")) {

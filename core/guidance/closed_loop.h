@@ -33,6 +33,9 @@ namespace corridor::guidance {
 enum class GuidanceMethod { kCorridor, kSeed };
 const char* ToString(GuidanceMethod method);
 
+// The range of every numeric field (and of the tracking settings) is
+// declared once in core/guidance/settings_ranges.h; Validate() and
+// ParseClosedLoopSettings() check it.
 struct ClosedLoopSettings {
   // Which preset the settings started from (informational: what acts is the
   // fields below; ApplySeedMethod() sets it to kSeed).

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/common/error.h"
+#include "core/guidance/settings_ranges.h"
 #include "core/solver/cbf.h"
 #include "core/solver/problem_builder.h"
 
@@ -31,23 +32,45 @@ void ApplyTrackingLaw(TrackingSettings& s, TrackingLaw law) {
   s.bank_state_weight = corridor.bank_state_weight;  // unused by the printed law
 }
 
+namespace {
+
+constexpr TrackingRealSetting kRealSettings[] = {
+    {"terminal_weight", &TrackingSettings::terminal_weight, 0.0, 1e9},
+    {"state_weight", &TrackingSettings::state_weight, 0.0, 1e9},
+    {"bank_state_weight", &TrackingSettings::bank_state_weight, 0.0, 1e9},
+    {"control_weight", &TrackingSettings::control_weight, 1e-12, 1e9},
+    {"path_slack_weight", &TrackingSettings::path_slack_weight, 1e-6, 1e12},
+};
+
+constexpr TrackingOptionalSetting kOptionalSettings[] = {
+    {"bank_error_max_deg", &TrackingSettings::bank_error_max_deg, 1e-3, 180.0},
+};
+
+constexpr PathMarginSetting kPathMarginSettings[] = {
+    {"heat_rate", &TrackingSettings::PathMargin::heat_rate, 0.0, 0.5},
+    {"dynamic_pressure", &TrackingSettings::PathMargin::dynamic_pressure, 0.0, 0.5},
+    {"normal_load", &TrackingSettings::PathMargin::normal_load, 0.0, 0.5},
+};
+
+}  // namespace
+
+std::span<const TrackingRealSetting> TrackingRealSettings() { return kRealSettings; }
+std::span<const TrackingOptionalSetting> TrackingOptionalSettings() { return kOptionalSettings; }
+std::span<const PathMarginSetting> PathMarginSettings() { return kPathMarginSettings; }
+
 void TrackingSettings::Validate() const {
-  if (!(terminal_weight >= 0.0) || !(state_weight >= 0.0) || !(bank_state_weight >= 0.0) ||
-      !(control_weight > 0.0)) {
-    throw ApiError("TrackingSettings: weights must be >= 0 (control_weight > 0)");
-  }
+  for (const TrackingRealSetting& d : kRealSettings) CheckSetting("TrackingSettings", *this, d);
+  for (const TrackingOptionalSetting& d : kOptionalSettings)
+    CheckSetting("TrackingSettings", *this, d);
+  for (const PathMarginSetting& d : kPathMarginSettings)
+    CheckSetting("TrackingSettings", path_margin, d, "path_margin.");
   for (double e : error_tolerance) {
-    if (!(e > 0.0)) throw ApiError("TrackingSettings: error_tolerance entries must be positive");
+    if (!(e >= kErrorToleranceMin && e <= kErrorToleranceMax)) {
+      throw ApiError(
+          fmt::format("TrackingSettings: error_tolerance entries must be in [{:g}, {:g}]",
+                      kErrorToleranceMin, kErrorToleranceMax));
+    }
   }
-  if (bank_error_max_deg && !(*bank_error_max_deg > 0.0))
-    throw ApiError("TrackingSettings: bank_error_max_deg must be positive");
-  for (double margin :
-       {path_margin.heat_rate, path_margin.dynamic_pressure, path_margin.normal_load}) {
-    if (!(margin >= 0.0 && margin < 1.0))
-      throw ApiError("TrackingSettings: path_margin entries must be in [0, 1)");
-  }
-  if (!(path_slack_weight > 0.0))
-    throw ApiError("TrackingSettings: path_slack_weight must be positive");
   solver.Validate();
 }
 

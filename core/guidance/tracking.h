@@ -64,6 +64,9 @@ inline constexpr double kPrintedTerminalWeight = 50.0;
 inline constexpr double kPrintedStateWeight = 1.0;
 inline constexpr double kPrintedControlWeight = 1.0;
 
+// The range of every numeric field is declared once in
+// core/guidance/settings_ranges.h; Validate() and the guidance-block parser
+// (ParseClosedLoopSettings) check it.
 struct TrackingSettings {
   // The tracking problem. ApplyTrackingLaw() sets it together with the law's
   // weights; assigning it alone keeps the weights as they are.

@@ -8,6 +8,7 @@
 
 #include "core/common/error.h"
 #include "core/common/files.h"
+#include "core/plant/settings_ranges.h"
 
 namespace corridor::mission {
 namespace {
@@ -267,26 +268,22 @@ Limits ParseLimits(const ConfigNode& node) {
 }
 
 plant::PlantOptions ParsePlant(const ConfigNode& node, const Limits& limits) {
-  node.ExpectOnly({"method", "relative_tolerance", "absolute_tolerance", "max_steps", "max_step_s",
-                   "output_step_s", "altitude_floor_m", "target_altitude_m",
-                   "bank_rate_limit_deg_s", "actuator_time_constant_s"});
+  std::vector<std::string> keys = {"method"};
+  for (const plant::PlantRealSetting& d : plant::PlantRealSettings()) keys.emplace_back(d.key);
+  for (const plant::PlantIntegerSetting& d : plant::PlantIntegerSettings())
+    keys.emplace_back(d.key);
+  for (const plant::PlantOptionalSetting& d : plant::PlantOptionalSettings())
+    keys.emplace_back(d.key);
+  node.ExpectOnly(keys);
   plant::PlantOptions o;
   o.bank_rate_limit_deg_s = limits.bank_rate_max_deg_s;
   o.method = node.GetEnum("method", {"bdf", "adams"}, "bdf") == "bdf"
                  ? plant::IntegrationMethod::kBdf
                  : plant::IntegrationMethod::kAdams;
-  o.relative_tolerance = node.GetDoubleIn("relative_tolerance", 1e-14, 1e-3, o.relative_tolerance);
-  o.absolute_tolerance = node.GetDoubleIn("absolute_tolerance", 1e-14, 1e-3, o.absolute_tolerance);
-  o.max_steps = static_cast<long>(node.GetIntIn("max_steps", 10, 100000000, o.max_steps));
-  o.max_step_s = node.GetDoubleIn("max_step_s", 0.0, 1e6, o.max_step_s);
-  o.output_step_s = node.GetDoubleIn("output_step_s", 1e-3, 1e4, o.output_step_s);
-  o.altitude_floor_m = node.GetDoubleIn("altitude_floor_m", -1e4, 1e6, o.altitude_floor_m);
-  if (node.Has("target_altitude_m"))
-    o.target_altitude_m = node.GetDoubleIn("target_altitude_m", 0.0, 1e6);
-  o.bank_rate_limit_deg_s =
-      node.GetDoubleIn("bank_rate_limit_deg_s", 1e-3, 1e3, o.bank_rate_limit_deg_s);
-  o.actuator_time_constant_s =
-      node.GetDoubleIn("actuator_time_constant_s", 1e-3, 100.0, o.actuator_time_constant_s);
+  for (const plant::PlantRealSetting& d : plant::PlantRealSettings()) ReadSetting(node, d, o);
+  for (const plant::PlantIntegerSetting& d : plant::PlantIntegerSettings()) ReadSetting(node, d, o);
+  for (const plant::PlantOptionalSetting& d : plant::PlantOptionalSettings())
+    ReadSetting(node, d, o);
   return o;
 }
 

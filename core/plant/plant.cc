@@ -14,6 +14,7 @@
 #include <limits>
 
 #include "core/common/error.h"
+#include "core/plant/settings_ranges.h"
 
 namespace corridor::plant {
 
@@ -81,23 +82,39 @@ double SpecificEnergy_J_kg(const models::Scaling& scaling, const FlightState& st
   return (0.5 * v * v + 1.0 - 1.0 / r) * (scaling.speed_m_s() * scaling.speed_m_s());
 }
 
+namespace {
+
+constexpr PlantRealSetting kRealSettings[] = {
+    {"relative_tolerance", &PlantOptions::relative_tolerance, 1e-14, 1e-3},
+    {"absolute_tolerance", &PlantOptions::absolute_tolerance, 1e-14, 1e-3},
+    {"max_step_s", &PlantOptions::max_step_s, 0.0, 1e6},
+    {"output_step_s", &PlantOptions::output_step_s, 1e-4, 1e5},
+    {"altitude_floor_m", &PlantOptions::altitude_floor_m, -1e9, 1e6},
+    {"bank_rate_limit_deg_s", &PlantOptions::bank_rate_limit_deg_s, 1e-3, 1e3},
+    {"actuator_time_constant_s", &PlantOptions::actuator_time_constant_s, 1e-3, 100.0},
+};
+
+constexpr PlantIntegerSetting kIntegerSettings[] = {
+    {"max_steps", &PlantOptions::max_steps, 10, 100000000},
+};
+
+constexpr PlantOptionalSetting kOptionalSettings[] = {
+    {"target_altitude_m", &PlantOptions::target_altitude_m, 0.0, 1e6},
+};
+
+}  // namespace
+
+std::span<const PlantRealSetting> PlantRealSettings() { return kRealSettings; }
+std::span<const PlantIntegerSetting> PlantIntegerSettings() { return kIntegerSettings; }
+std::span<const PlantOptionalSetting> PlantOptionalSettings() { return kOptionalSettings; }
+
 void PlantOptions::Validate() const {
-  auto fail = [](const char* what) { throw ApiError(fmt::format("PlantOptions: {}", what)); };
-  if (!(relative_tolerance > 0.0 && relative_tolerance < 1e-2)) {
-    fail("relative_tolerance must be in (0, 1e-2)");
+  for (const PlantRealSetting& d : kRealSettings) CheckSetting("PlantOptions", *this, d);
+  for (const PlantIntegerSetting& d : kIntegerSettings) CheckSetting("PlantOptions", *this, d);
+  for (const PlantOptionalSetting& d : kOptionalSettings) CheckSetting("PlantOptions", *this, d);
+  if (terminal.active() && !std::isfinite(terminal.level)) {
+    throw ApiError("PlantOptions: terminal.level must be finite");
   }
-  if (!(absolute_tolerance > 0.0 && absolute_tolerance < 1e-2)) {
-    fail("absolute_tolerance must be in (0, 1e-2)");
-  }
-  if (max_steps < 10) fail("max_steps must be at least 10");
-  if (!(max_step_s >= 0.0)) fail("max_step_s must be >= 0 (0 means no limit)");
-  if (!(output_step_s > 0.0)) fail("output_step_s must be positive");
-  if (!(bank_rate_limit_deg_s > 0.0)) fail("bank_rate_limit_deg_s must be positive");
-  if (!(actuator_time_constant_s > 0.0)) fail("actuator_time_constant_s must be positive");
-  if (!std::isfinite(altitude_floor_m)) fail("altitude_floor_m must be finite");
-  if (target_altitude_m && !std::isfinite(*target_altitude_m))
-    fail("target_altitude_m must be finite");
-  if (terminal.active() && !std::isfinite(terminal.level)) fail("terminal.level must be finite");
 }
 
 // CVODE state owned by one Plant: context, vector, solver memory and the

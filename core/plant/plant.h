@@ -74,7 +74,8 @@ struct PlantOptions {
   double bank_rate_limit_deg_s = 10.0;
   double actuator_time_constant_s = 0.5;
 
-  // Throws ApiError naming the first invalid option and its valid range.
+  // Throws ApiError naming the first invalid option and its valid range
+  // (the ranges are declared once in core/plant/settings_ranges.h).
   void Validate() const;
 };
 

@@ -9,8 +9,10 @@
 #include "core/common/error.h"
 #include "core/guidance/mission_change.h"
 #include "core/guidance/registry.h"
+#include "core/guidance/settings_ranges.h"
 #include "core/scp/verification.h"
 #include "dispersions/dispersion_set.h"
+#include "tests/core/common/setting_range_walk.h"
 
 namespace corridor::guidance {
 namespace {
@@ -284,6 +286,52 @@ TEST_F(ClosedLoop, OnlineGuidanceReplansWhenTheTargetIsOutOfReach) {
   EXPECT_GE(o.report.margin_dynamic_pressure, 0.0);
   EXPECT_GE(o.report.margin_normal_load, 0.0);
   EXPECT_GE(o.report.margin_heat_rate, o.lift_up.margin_heat_rate - 0.03);
+}
+
+// Every numeric setting of the guidance block has one range
+// (settings_ranges.h), which ParseClosedLoopSettings() and Validate() both
+// apply: each bound is accepted by both, a value just outside is refused by
+// both with a message naming the key and the range.
+TEST(ClosedLoopSettingsParsing, ParserAndValidateShareEveryRange) {
+  auto parse = [](const std::string& key, const std::string& value) {
+    const ConfigNode root =
+        ConfigNode::LoadString(fmt::format("guidance:\n  {}: {}\n", key, value), "g.yaml");
+    return ParseClosedLoopSettings(root.Child("guidance"), scp::ScpSettings{});
+  };
+  auto loop = [](auto& s) -> auto& { return s; };
+  auto tracking = [](auto& s) -> auto& { return s.tracking; };
+  using corridor::test::ExpectOneRangePerSetting;
+  ExpectOneRangePerSetting<ClosedLoopSettings>(ClosedLoopIntegerSettings(), loop, parse,
+                                               "guidance.");
+  ExpectOneRangePerSetting<ClosedLoopSettings>(ClosedLoopRealSettings(), loop, parse, "guidance.");
+  ExpectOneRangePerSetting<ClosedLoopSettings>(ClosedLoopOptionalSettings(), loop, parse,
+                                               "guidance.");
+  ExpectOneRangePerSetting<ClosedLoopSettings>(TrackingRealSettings(), tracking, parse,
+                                               "guidance.");
+  ExpectOneRangePerSetting<ClosedLoopSettings>(TrackingOptionalSettings(), tracking, parse,
+                                               "guidance.");
+  auto parse_margin = [](const std::string& key, const std::string& value) {
+    const ConfigNode root = ConfigNode::LoadString(
+        fmt::format("guidance:\n  path_margin: {{{}: {}}}\n", key, value), "g.yaml");
+    return ParseClosedLoopSettings(root.Child("guidance"), scp::ScpSettings{});
+  };
+  ExpectOneRangePerSetting<ClosedLoopSettings>(
+      PathMarginSettings(), [](auto& s) -> auto& { return s.tracking.path_margin; }, parse_margin,
+      "guidance.path_margin.");
+  // The error tolerance: one range for every entry.
+  for (const double outside : {0.5 * kErrorToleranceMin, 2.0 * kErrorToleranceMax}) {
+    ClosedLoopSettings s;
+    s.tracking.error_tolerance[3] = outside;
+    EXPECT_THROW(s.Validate(), ApiError) << outside;
+    const ConfigNode root = ConfigNode::LoadString(
+        fmt::format("guidance:\n  error_tolerance: {{speed_m_s: {}}}\n", outside), "g.yaml");
+    EXPECT_THROW(ParseClosedLoopSettings(root.Child("guidance"), scp::ScpSettings{}), InputError);
+  }
+  for (const double bound : {kErrorToleranceMin, kErrorToleranceMax}) {
+    ClosedLoopSettings s;
+    s.tracking.error_tolerance[3] = bound;
+    EXPECT_NO_THROW(s.Validate()) << bound;
+  }
 }
 
 TEST(ClosedLoopSettingsParsing, WeightsAndErrors) {

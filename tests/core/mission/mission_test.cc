@@ -3,6 +3,8 @@
 #include "core/mission/mission.h"
 
 #include "core/models/table.h"
+#include "core/plant/settings_ranges.h"
+#include "tests/core/common/setting_range_walk.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -87,6 +89,30 @@ TEST(Mission, OutOfRangeValueIsRejected) {
       ErrorOf(Replace(ReadShipped(), "  normal_load_g: 2.5", "  normal_load_g: -2.5"));
   EXPECT_NE(error.find("limits.normal_load_g"), std::string::npos) << error;
   EXPECT_NE(error.find("expected a number in"), std::string::npos) << error;
+}
+
+// Every numeric plant option has one range (core/plant/settings_ranges.h),
+// which the mission's `plant:` parser and PlantOptions::Validate() both
+// apply: each bound is accepted by both, a value just outside is refused by
+// both with a message naming the key and the range.
+TEST(Mission, PlantParserAndValidateShareEveryRange) {
+  const std::string shipped = ReadShipped();
+  const std::size_t begin = shipped.find("\nplant:\n");
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = shipped.find("\n\n", begin + 1);
+  ASSERT_NE(end, std::string::npos);
+  auto parse = [&](const std::string& key, const std::string& value) {
+    const std::string text = shipped.substr(0, begin) +
+                             fmt::format("\nplant:\n  {}: {}\n", key, value) +
+                             shipped.substr(end + 1);
+    return ParseMission(ConfigNode::LoadString(text, "m.yaml"), text).plant;
+  };
+  auto options = [](auto& o) -> auto& { return o; };
+  using corridor::test::ExpectOneRangePerSetting;
+  using plant::PlantOptions;
+  ExpectOneRangePerSetting<PlantOptions>(plant::PlantRealSettings(), options, parse, "plant.");
+  ExpectOneRangePerSetting<PlantOptions>(plant::PlantIntegerSettings(), options, parse, "plant.");
+  ExpectOneRangePerSetting<PlantOptions>(plant::PlantOptionalSettings(), options, parse, "plant.");
 }
 
 TEST(Mission, WrongTypeIsRejected) {
