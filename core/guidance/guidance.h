@@ -76,9 +76,9 @@ struct CycleRecord {
 // What full lift up (bank 0 from entry to the final time) achieves in a
 // trial's own environment and from its own entry state. It is an indicator of
 // what any guidance can do there, not a proof: full lift up keeps the first
-// heat pulse close to the lowest peak any bank history reaches (within about
-// 0.1 % on the nominal mission, see the benchmark page) and flies about the
-// farthest downrange. A negative margin says the limit or the target is
+// heat pulse close to the lowest peak any bank history reaches (how close on
+// the nominal mission: docs/benchmark.md, "Heat-rate limit") and flies about
+// the farthest downrange. A negative margin says the limit or the target is
 // practically out of reach for this trial, whatever the guidance does.
 struct LiftUpBounds {
   // 1 - peak heat rate / limit of the lift-up flight.

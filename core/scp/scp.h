@@ -71,7 +71,7 @@ Algorithm ParseAlgorithm(const std::string& name, const std::string& source,
 // Per-state vectors in user units: m, deg, deg, m/s, deg, deg, deg.
 using StateVectorSi = std::array<double, 7>;
 
-// The smallest valid ScpSettings::proximal_decay (the largest is 1).
+// The lower bound of ScpSettings::proximal_decay in its settings_ranges.h entry.
 inline constexpr double kProximalDecayMin = 1e-3;
 
 // Which method a settings object was preset to (optimizer.method): Corridor's
@@ -91,13 +91,16 @@ const char* ToString(InitialGuessKind kind);
 InitialGuessKind ParseInitialGuessKind(const std::string& name, const std::string& source,
                                        const std::string& field);
 
+// The range of every numeric field (and of every per-state entry) is
+// declared once in core/scp/settings_ranges.h; Validate() and
+// ParseScpSettings() check it.
 struct ScpSettings {
   // The preset these settings started from (informational: the behaviour is
   // that of the fields below; ApplySeedMethod() sets it to kSeed).
   Method method = Method::kCorridor;
   Objective objective = Objective::kMinFinalSpeed;
   Algorithm algorithm = Algorithm::kBasic;
-  int intervals = 200;  // N, in [4, 5000]; the mission key is `nodes` (docs/file-formats.md)
+  int intervals = 200;  // N; the mission key is `nodes` (docs/file-formats.md)
   // The discretization of the dynamics (see core/scp/transcription.h). Exact
   // by default: the optimum flies what it plans (docs/scp.md); the guidance
   // tuning for exact references is in docs/guidance.md.
@@ -132,7 +135,6 @@ struct ScpSettings {
   // halved after every iteration whose largest change (in units of the
   // tolerance) fell below proximal_decay times the previous one, and doubled
   // otherwise, within [proximal_weight / 64, 64 proximal_weight].
-  // Range: [kProximalDecayMin, 1].
   double proximal_decay = 0.6;
   // Step acceleration of the basic algorithm (once the exact terminal
   // conditions apply). With c the cosine between the last two full steps
@@ -153,8 +155,8 @@ struct ScpSettings {
   double slack_weight = 0.01;            // w_s (5.2)
   double merit_dynamics_weight = 100.0;  // mu_1
   double merit_path_weight = 100.0;      // mu_2
-  double goldstein_parameter = 0.4;      // lambda in (0, 0.5)
-  double contraction = 0.5;              // c in (0, 1)
+  double goldstein_parameter = 0.4;      // lambda
+  double contraction = 0.5;              // c
   int max_line_search_steps = 10;
   double virtual_control_weight = 100.0;  // w_eta (5.3)
   double acceptance_ratio = 0.3;          // xi
@@ -173,9 +175,8 @@ struct ScpSettings {
   // kConstantControl flies the constant bank rate
   // initial_guess_bank_rate_deg_s from the entry bank (the seed's "specific
   // constant control", which the dissertation does not give; 0 holds the
-  // entry bank), clipped to the bank limit. Range of the rate: within
-  // +-limits.bank_rate_max_deg_s (clipped there at run time), parsed within
-  // +-90.
+  // entry bank), clipped to the bank limit; the rate is clipped to
+  // +-limits.bank_rate_max_deg_s at run time.
   InitialGuessKind initial_guess = InitialGuessKind::kRampGrid;
   double initial_guess_bank_rate_deg_s = 0.0;
   // Terminal continuation (all algorithms): while the reference is farther
@@ -192,8 +193,8 @@ struct ScpSettings {
   // Weight mu_T of the l1 distance of the final node from the terminal
   // conditions in the merit functions (5.70, 5.82, 5.83), a Corridor addition
   // (the printed merits have no such term: 0), so that the progress of the
-  // terminal continuation counts as a decrease. Range [0, 1e12]; Corridor's
-  // default is mu_1's 100 (docs/scp.md measures 1000 on the mission sweep).
+  // terminal continuation counts as a decrease. Corridor's default is
+  // mu_1's 100 (docs/scp.md compares other weights).
   double merit_terminal_weight = 100.0;
   // State bounds (5.43) in user units.
   double altitude_min_m = 0.0;
