@@ -13,6 +13,10 @@ corridor_add_test_dir(test_dispersions tests/dispersions corridor_dispersions)
 corridor_add_test_dir(test_montecarlo tests/montecarlo corridor_montecarlo)
 corridor_add_test_dir(test_reports tests/reports corridor_reports)
 corridor_add_test_dir(test_cli tests/cli corridor_core corridor_reports nlohmann_json::nlohmann_json)
+# The unit tests of cli/flight_json.cc, cli/output.cc and cli/flight_file.cc
+# compile those sources in (the corridor executable is their only other user).
+target_sources(test_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli/flight_json.cc
+  ${CMAKE_SOURCE_DIR}/cli/output.cc ${CMAKE_SOURCE_DIR}/cli/flight_file.cc)
 corridor_add_test_dir(test_include_corridor tests/include/corridor Corridor::guidance_plugin)
 corridor_add_test_dir(test_examples_plugins_fnpeg tests/examples/plugins/fnpeg corridor_guidance)
 
@@ -35,6 +39,11 @@ set_target_properties(${CORRIDOR_TEST_PLUGINS} PROPERTIES
 target_link_libraries(test_core_guidance PRIVATE Corridor::guidance_plugin)
 foreach(t test_core_guidance test_montecarlo test_cli test_examples_plugins_fnpeg)
   add_dependencies(${t} ${CORRIDOR_TEST_PLUGINS} corridor_fnpeg)
+endforeach()
+
+# The tests that run the corridor binary (CORRIDOR_BINARY) need it built.
+foreach(t test_cli test_montecarlo test_reports)
+  add_dependencies(${t} corridor)
 endforeach()
 
 # cmake --install into a temporary prefix, the example plug-in built out of
