@@ -173,14 +173,7 @@ Subproblem Build(const Context& c, const FreeIterate& ref, const Vector7& delta,
     }
   }
   // Proximal term: ||(x_i - x_i^k) ./ delta||^2 <= p_i and ((T - T^k) / trust)^2 <= p_T.
-  for (int i = 0; i < nodes; ++i) {
-    const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
-    std::vector<socp::AffineExpression> cone{entry(1.0, {{proximal + i, 1.0}}),
-                                             entry(-1.0, {{proximal + i, 1.0}})};
-    for (int j = 0; j < 7; ++j)
-      cone.push_back(entry(-2.0 * xk[j] / delta[j], {{v.state(i, j), 2.0 / delta[j]}}));
-    b.AddSecondOrderCone(cone);
-  }
+  detail::AddSquaredDistanceCones(b, v, ref.x, delta, proximal, nodes);
   {
     const double w = 2.0 / c.t_trust;
     b.AddSecondOrderCone({entry(1.0, {{proximal + nodes, 1.0}}),

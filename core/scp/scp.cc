@@ -210,14 +210,8 @@ class Transcription {
       return e;
     };
     if (line_search) {
-      // ||x_i - x_i^k||^2 <= s_i  as  ||(s_i - 1, 2(x_i - x_i^k))|| <= s_i + 1.
-      for (int i = 0; i < nodes_; ++i) {
-        const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
-        std::vector<socp::AffineExpression> cone{entry(1.0, {{slack_ + i, 1.0}}),
-                                                 entry(-1.0, {{slack_ + i, 1.0}})};
-        for (int j = 0; j < 7; ++j) cone.push_back(entry(-2.0 * xk[j], {{v.state(i, j), 2.0}}));
-        b.AddSecondOrderCone(cone);
-      }
+      // ||x_i - x_i^k||^2 <= s_i.
+      detail::AddSquaredDistanceCones(b, v, ref.x, Vector7::Ones(), slack_, nodes_);
       std::vector<socp::AffineExpression> cone{entry(0.0, {{slack_norm_, 1.0}})};  // ||s|| <= t_s
       for (int i = 0; i < nodes_; ++i) cone.push_back(entry(0.0, {{slack_ + i, 1.0}}));
       b.AddSecondOrderCone(cone);
@@ -233,15 +227,8 @@ class Transcription {
       b.AddSecondOrderCone(cone);
     }
     if (proximal_) {
-      // ||(x_i - x_i^k) ./ delta||^2 <= p_i as ||(p_i - 1, 2 (x_i - x_i^k) ./ delta)|| <= p_i + 1.
-      for (int i = 0; i < nodes_; ++i) {
-        const Vector7& xk = ref.x[static_cast<std::size_t>(i)];
-        std::vector<socp::AffineExpression> cone{entry(1.0, {{proximal_first_ + i, 1.0}}),
-                                                 entry(-1.0, {{proximal_first_ + i, 1.0}})};
-        for (int j = 0; j < 7; ++j)
-          cone.push_back(entry(-2.0 * xk[j] / delta[j], {{v.state(i, j), 2.0 / delta[j]}}));
-        b.AddSecondOrderCone(cone);
-      }
+      // ||(x_i - x_i^k) ./ delta||^2 <= p_i.
+      detail::AddSquaredDistanceCones(b, v, ref.x, delta, proximal_first_, nodes_);
     }
     {
       // ||u||_2 <= t_u (always present so the sparsity pattern is fixed).

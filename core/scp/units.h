@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <string>
+#include <vector>
 
 #include "core/models/entry_dynamics.h"
 #include "core/models/planet.h"
@@ -136,6 +137,29 @@ inline bool NextInfeasibilityRetry(double& widening, double& reach_scale) {
     return false;
   }
   return true;
+}
+
+// Adds, for every node i < nodes, the cone
+//   ||(p_i - 1, 2 (x_i - x_i^k) ./ scale)|| <= p_i + 1,
+// that is ||(x_i - x_i^k) ./ scale||^2 <= p_i, with x_i^k = reference[i] and
+// p_i the variable first + i (the proximal term of the basic algorithm with
+// scale its trust region; the line search's step with scale 1).
+inline void AddSquaredDistanceCones(socp::ProblemBuilder& b, const NodeVariables& v,
+                                    const std::vector<models::Vector7>& reference,
+                                    const models::Vector7& scale, int first, int nodes) {
+  auto entry = [](double constant, int column, double coefficient) {
+    socp::AffineExpression e(constant);
+    e.Add(column, coefficient);
+    return e;
+  };
+  for (int i = 0; i < nodes; ++i) {
+    const models::Vector7& xk = reference[static_cast<std::size_t>(i)];
+    std::vector<socp::AffineExpression> cone{entry(1.0, first + i, 1.0),
+                                             entry(-1.0, first + i, 1.0)};
+    for (int j = 0; j < 7; ++j)
+      cone.push_back(entry(-2.0 * xk[j] / scale[j], v.state(i, j), 2.0 / scale[j]));
+    b.AddSecondOrderCone(cone);
+  }
 }
 
 }  // namespace corridor::scp::detail
