@@ -119,6 +119,37 @@ def fmt_cell(r):
             f"{r['flown_miss_m'] / 1e3:.3g} km | {100 * r['flown_excess']:.2f} %")
 
 
+def print_summary(cache, missions, rows, objectives, algorithms):
+    print("| row | algorithm | objective | missions flown in both | converged: default / row | "
+          "only the default converges | only the row converges | median iterations: default / row | wall time: default / row |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for row in rows:
+        if row == "default":
+            continue
+        _, algs, objs = ROWS[row]
+        for algorithm in algorithms:
+            for objective in objectives:
+                if (algs and algorithm not in algs) or (objs and objective not in objs):
+                    continue
+                pairs = [(cache[(m, "default", objective, algorithm)], cache[(m, row, objective,
+                                                                               algorithm)], m)
+                         for m, _ in missions
+                         if (m, "default", objective, algorithm) in cache and
+                         (m, row, objective, algorithm) in cache]
+                if not pairs:
+                    continue
+                only_d = [m for d, r, m in pairs if d["converged"] and not r["converged"]]
+                only_r = [m for d, r, m in pairs if r["converged"] and not d["converged"]]
+                it_d = sorted(d.get("iterations", 0) for d, _, _ in pairs)[len(pairs) // 2]
+                it_r = sorted(r.get("iterations", 0) for _, r, _ in pairs)[len(pairs) // 2]
+                print(f"| {row} | {algorithm} | {objective} | {len(pairs)} | "
+                      f"{sum(d['converged'] for d, _, _ in pairs)} / "
+                      f"{sum(r['converged'] for _, r, _ in pairs)} | "
+                      f"{', '.join(only_d) or '-'} | {', '.join(only_r) or '-'} | {it_d} / {it_r} | "
+                      f"{sum(d['wall_s'] for d, _, _ in pairs):.0f} / "
+                      f"{sum(r['wall_s'] for _, r, _ in pairs):.0f} s |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--corridor", default=os.path.join(ROOT, "build", "corridor"))
@@ -129,6 +160,10 @@ def main():
     ap.add_argument("--algorithms", default=",".join(ALGORITHMS))
     ap.add_argument("--timeout", type=float, default=900.0)
     ap.add_argument("--markdown", action="store_true", help="only print the tables from the cache")
+    ap.add_argument("--summary", action="store_true",
+                    help="only print, from the cache, each row against the default: per algorithm "
+                    "and objective, the missions flown in both, converged in each, and the "
+                    "missions that converge in only one, and the wall time of the cells")
     a = ap.parse_args()
     with open(MISSION) as f:
         base = f.read()
@@ -145,6 +180,9 @@ def main():
                 r = json.loads(line)
                 cache[(r["mission"], r["row"], r["objective"], r["algorithm"])] = r
     objectives, algorithms = a.objectives.split(","), a.algorithms.split(",")
+    if a.summary:
+        print_summary(cache, missions, rows, objectives, algorithms)
+        return
     for mission, sweep_row in missions:
         for objective in objectives:
             for algorithm in algorithms:
