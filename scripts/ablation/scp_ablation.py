@@ -119,6 +119,31 @@ def fmt_cell(r):
             f"{r['flown_miss_m'] / 1e3:.3g} km | {100 * r['flown_excess']:.2f} %")
 
 
+def print_converged(cache, missions, rows, objectives, algorithms):
+    print(f"| row | algorithm | converged, {' / '.join(objectives)}: default -> row | "
+          "converged only with the row |")
+    print("|---|---|---|---|")
+    names = [m for m, _ in missions]
+    for row in rows:
+        if row == "default":
+            continue
+        for algorithm in algorithms:
+            cells, gains = [], []
+            for objective in objectives:
+                flown = [m for m in names if (m, row, objective, algorithm) in cache and
+                         (m, "default", objective, algorithm) in cache]
+                if not flown:
+                    cells.append("= default or not flown")
+                    continue
+                d = [cache[(m, "default", objective, algorithm)]["converged"] for m in flown]
+                r = [cache[(m, row, objective, algorithm)]["converged"] for m in flown]
+                cells.append(f"{sum(d)} -> {sum(r)} of {len(flown)}")
+                gains += [f"{m} ({objective})" for m, x, y in zip(flown, d, r) if y and not x]
+            if all(c.startswith("=") for c in cells):
+                continue
+            print(f"| {row} | {algorithm} | {' / '.join(cells)} | {', '.join(gains) or '-'} |")
+
+
 def print_summary(cache, missions, rows, objectives, algorithms):
     print("| row | algorithm | objective | missions flown in both | converged: default / row | "
           "only the default converges | only the row converges | median iterations: default / row | wall time: default / row |")
@@ -164,6 +189,9 @@ def main():
                     help="only print, from the cache, each row against the default: per algorithm "
                     "and objective, the missions flown in both, converged in each, and the "
                     "missions that converge in only one, and the wall time of the cells")
+    ap.add_argument("--converged", action="store_true",
+                    help="only print, from the cache, the converged counts of each row against the "
+                    "default per algorithm and objective, summed over the missions")
     a = ap.parse_args()
     with open(MISSION) as f:
         base = f.read()
@@ -180,6 +208,9 @@ def main():
                 r = json.loads(line)
                 cache[(r["mission"], r["row"], r["objective"], r["algorithm"])] = r
     objectives, algorithms = a.objectives.split(","), a.algorithms.split(",")
+    if a.converged:
+        print_converged(cache, missions, rows, objectives, algorithms)
+        return
     if a.summary:
         print_summary(cache, missions, rows, objectives, algorithms)
         return
