@@ -27,7 +27,7 @@ namespace corridor::guidance {
 struct PluginSettings final : LawSettings {
   std::string library;       // as written in the file
   std::string library_path;  // resolved against the file's directory
-  int cycles = 20;           // [1, 1000]
+  int cycles = 20;           // guidance cycles; its range is checked where the block is read
   std::string settings_json = "{}";
   // Where the block is, for errors: the file, the line of `library` and
   // the block's dotted path ("guidance").

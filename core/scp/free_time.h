@@ -53,7 +53,7 @@ struct FreeTimeSettings {
   // or above the target altitude, and every node earlier than
   // interface_clearance_lead_s before the end stays interface_clearance_m
   // above it, so that the flight between nodes cannot graze the interface.
-  // Default on; clearance in [0, 1e4] m, lead in [0, 1e3] s.
+  // Default on; Validate() names the valid ranges of the two margins.
   bool stay_above_interface = true;
   double interface_clearance_m = 1000.0;
   double interface_clearance_lead_s = 60.0;
