@@ -2,7 +2,9 @@
 // reference SOCP of online guidance and the tracking QCQP) across a flight
 // under the Table 6.1 case 1 dispersions (offline: arg 0, online: arg 1), and
 // online for an out-of-reach target (arg 2: the Table 6.1 online campaign's
-// trial 122, whose cycles re-plan after failed tracking QCQPs).
+// trial 122, whose cycles re-plan after failed tracking QCQPs). The second
+// argument is intervals_per_cycle: 20 (the default, the printed grid) or 10
+// (a coarser grid, docs/performance.md), so that both are measured in one run.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -23,6 +25,7 @@ void BM_GuidedFlight(benchmark::State& state) {
   static const mission::Mission& m = file.mission;
   static const auto model = std::make_shared<const models::EntryModel>(m.model);
   ClosedLoopSettings settings;
+  settings.intervals_per_cycle = static_cast<int>(state.range(1));
   settings.reference = file.optimizer;
   static const scp::NodeTrajectory reference = OptimizeReference(m, *model, settings.reference);
   const ClosedLoopGuidance g(m, model, settings, online, reference);
@@ -63,9 +66,14 @@ void BM_GuidedFlight(benchmark::State& state) {
   state.counters["max_tracking_s"] = trk_max;
   state.counters["max_cycle_s"] = cycle_max;
   state.counters["recovery_cycles"] = recoveries;
-  state.SetLabel(out_of_reach ? "online, out of reach" : (online ? "online" : "offline"));
+  state.SetLabel(
+      std::string(out_of_reach ? "online, out of reach" : (online ? "online" : "offline")) + ", " +
+      std::to_string(settings.intervals_per_cycle) + " intervals per cycle");
 }
-BENCHMARK(BM_GuidedFlight)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_GuidedFlight)
+    ->ArgsProduct({{0, 1, 2}, {20, 10}})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace corridor::guidance
