@@ -120,11 +120,9 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   }
   const double dt = s.TimeToScaled(ref.time_s[1] - ref.time_s[0]);
   // Variables: dx_i (7), du_i (1) measured from the linearization trajectory,
-  // running-cost epigraphs c_i, terminal c_T, path-constraint slacks.
+  // and the path-constraint slacks.
   socp::ProblemBuilder b;
   const scp::NodeVariables v(b, nodes);
-  const int cost = b.AddVariables(nodes);
-  const int terminal_cost = b.AddVariables(1);
   const int slack = b.AddVariables(nodes);
   const scp::Offset about{&lin.x, &lin.u};
   auto entry = [](double constant, std::initializer_list<std::pair<int, double>> terms) {
@@ -208,40 +206,30 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
       cone.push_back(entry(off[k][j] / eps[j], {{v.state(i, j), 1.0 / eps[j]}}));
     b.AddSecondOrderCone(cone);
   }
-  // Running costs: c_i >= w dt (Q |dx_i|^2 + R du_i^2), as
-  // ||(c_i - 1, 2 sqrt(w dt Q) dx_i, 2 sqrt(w dt R) du_i)|| <= c_i + 1;
-  // under the printed law c_i >= w dt (Q |dx_i|^2 + R dsigma_i^2), dx_i the
-  // six flight states.
+  // The cost, as squared terms of the solver's quadratic objective (no
+  // epigraph cones): the running cost w dt (Q |e_i|^2 + R r_i^2) with e_i the
+  // state error from the reference and r_i the bank-rate error (rad/s: the
+  // scaled rate divided by the time unit; the states in the optimizer's
+  // dimensionless units; trapezoid weights w), and the terminal cost P
+  // |e_M|^2. Under the printed law the running cost is w dt (Q |e_i|^2 + R
+  // sigma_err_i^2) with e_i the six flight states, and P weighs those six.
   for (int i = 0; i < nodes; ++i) {
     const double w = (i == 0 || i == m ? 0.5 : 1.0) * dt;
-    const double sq = 2.0 * std::sqrt(w * settings.state_weight);
-    const double sb =
-        2.0 * std::sqrt(w * (printed ? settings.control_weight : settings.bank_state_weight));
-    // The bank-rate error is weighted in rad/s (the scaled rate divided by
-    // the time unit), the states in the optimizer's dimensionless units.
-    const double sr = 2.0 * std::sqrt(w * settings.control_weight) / s.time_s();
+    const double bank_weight = printed ? settings.control_weight : settings.bank_state_weight;
     const auto k = static_cast<std::size_t>(i);
-    std::vector<socp::AffineExpression> cone{entry(1.0, {{cost + i, 1.0}}),
-                                             entry(-1.0, {{cost + i, 1.0}})};
     for (int j = 0; j < 7; ++j) {
-      const double weight = j == models::kSigma ? sb : sq;
-      cone.push_back(entry(weight * off[k][j], {{v.state(i, j), weight}}));
+      const double weight = w * (j == models::kSigma ? bank_weight : settings.state_weight);
+      b.AddSquaredTerm(entry(off[k][j], {{v.state(i, j), 1.0}}), weight);
     }
-    if (!printed) cone.push_back(entry(sr * uoff[k], {{v.bank_rate(i), sr}}));
-    b.AddSecondOrderCone(cone);
+    if (!printed) {
+      const double time_unit = s.time_s();
+      b.AddSquaredTerm(entry(uoff[k] / time_unit, {{v.bank_rate(i), 1.0 / time_unit}}),
+                       w * settings.control_weight);
+    }
   }
-  // Terminal cost c_T >= P |dx_M|^2 (the printed law: the six flight states).
-  {
-    const double sp = 2.0 * std::sqrt(settings.terminal_weight);
-    std::vector<socp::AffineExpression> cone{entry(1.0, {{terminal_cost, 1.0}}),
-                                             entry(-1.0, {{terminal_cost, 1.0}})};
-    for (int j = 0; j < (printed ? 6 : 7); ++j)
-      cone.push_back(entry(sp * off.back()[j], {{v.state(m, j), sp}}));
-    b.AddSecondOrderCone(cone);
-  }
+  for (int j = 0; j < (printed ? 6 : 7); ++j)
+    b.AddSquaredTerm(entry(off.back()[j], {{v.state(m, j), 1.0}}), settings.terminal_weight);
   socp::AffineExpression objective;
-  for (int i = 0; i < nodes; ++i) objective.Add(cost + i, 1.0);
-  objective.Add(terminal_cost, 1.0);
   for (int i = 0; i < nodes; ++i) objective.Add(slack + i, settings.path_slack_weight);
   b.AddObjective(objective);
   const socp::Problem prob = b.Build();

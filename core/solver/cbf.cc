@@ -504,6 +504,30 @@ CbfModel FromProblem(const Problem& problem) {
   for (int i = 0; i < m; ++i) {
     if (problem.h(i) != 0.0) model.b.emplace_back(p + i, problem.h(i));
   }
+  // The quadratic diagonal (CBF has no quadratic objective): each term
+  // (1/2) q_j x_j^2 becomes an epigraph variable t_j in the objective and the
+  // cone ((t_j + 1)/sqrt2, (t_j - 1)/sqrt2, sqrt(q_j) x_j), that is 2 t_j >=
+  // q_j x_j^2.
+  int epigraphs = 0;
+  const double r = 1.0 / std::sqrt(2.0);
+  for (int j = 0; j < static_cast<int>(problem.quadratic.size()); ++j) {
+    if (problem.quadratic(j) == 0.0) continue;
+    const int t = n + epigraphs;
+    const int row = p + m + 3 * epigraphs;
+    model.objective_a.emplace_back(t, 1.0);
+    model.a.emplace_back(row, t, r);
+    model.b.emplace_back(row, r);
+    model.a.emplace_back(row + 1, t, r);
+    model.b.emplace_back(row + 1, -r);
+    model.a.emplace_back(row + 2, j, std::sqrt(problem.quadratic(j)));
+    model.constraint_cones.push_back({CbfDomain::kQuadratic, 3});
+    ++epigraphs;
+  }
+  if (epigraphs > 0) {
+    model.num_variables += epigraphs;
+    model.variable_cones.push_back({CbfDomain::kFree, epigraphs});
+    model.num_constraints += 3 * epigraphs;
+  }
   return model;
 }
 

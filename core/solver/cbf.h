@@ -97,6 +97,10 @@ StandardFormProgram ToStandardForm(const CbfModel& model);
 
 // The CBF model of a standard-form problem: free variables, constraint rows
 // A x - b in L= then h - G x in L+ and Q blocks, objective c and constant.
+// A quadratic diagonal (CBF has no quadratic objective) is written as one
+// epigraph variable t_j per nonzero q_j, after the problem's variables, in
+// the objective and in a Q block of three rows ((t_j + 1)/sqrt2, (t_j -
+// 1)/sqrt2, sqrt(q_j) x_j) after the problem's rows: the same optimum.
 // Throws corridor::ApiError if problem.Validate() fails.
 CbfModel FromProblem(const Problem& problem);
 

@@ -31,10 +31,11 @@ Expansion ExpandCone(double w0) {
 
 KktSolver::KktSolver(const SparseMatrix& A, const SparseMatrix& G, const ConeSet& cones,
                      int dense_cone_max_dimension, double static_regularization,
-                     double cone_regularization)
+                     double cone_regularization, const Eigen::VectorXd* quadratic)
     : A_(A),
       G_(G),
       cones_(cones),
+      quadratic_(quadratic),
       n_(static_cast<int>(A.cols())),
       p_(static_cast<int>(A.rows())),
       m_(static_cast<int>(G.rows())),
@@ -179,7 +180,10 @@ void KktSolver::UpdateMatrices() {
   for (std::size_t p = 0; p < a_pos_.size(); ++p) values[a_pos_[p]] = a[p];
   const double* g = G_.valuePtr();
   for (std::size_t p = 0; p < g_pos_.size(); ++p) values[g_pos_[p]] = g[p];
-  for (const int pos : x_diag_pos_) values[pos] = static_reg_;
+  for (std::size_t j = 0; j < x_diag_pos_.size(); ++j) {
+    const double qj = quadratic_ ? (*quadratic_)(static_cast<Eigen::Index>(j)) : 0.0;
+    values[x_diag_pos_[j]] = qj + static_reg_;
+  }
   for (const int pos : y_diag_pos_) values[pos] = -static_reg_;
 }
 
@@ -252,7 +256,7 @@ void KktSolver::Multiply(const Eigen::Ref<const Eigen::VectorXd>& v,
       sum += gv[p] * z[gi[p]];
       oz[gi[p]] += gv[p] * xj;
     }
-    ox[j] = sum;
+    ox[j] = quadratic_ ? sum + (*quadratic_)(j)*xj : sum;
   }
   Eigen::Map<const Eigen::VectorXd> zmap(z, m_);
   // wz_ is a workspace; Multiply is logically const.

@@ -1,11 +1,12 @@
 #pragma once
 // The interior-point KKT system
 //
-//   [ 0  A'  G'   ] [dx]   [rx]
+//   [ Q  A'  G'   ] [dx]   [rx]
 //   [ A  0   0    ] [dy] = [ry]
 //   [ G  0  -W'W  ] [dz]   [rz]
 //
-// assembled once as a sparse quasi-definite matrix (with static
+// (Q the objective's quadratic diagonal, or 0) assembled once as a sparse
+// quasi-definite matrix (with static
 // regularization +delta on the x block and -delta on the y and z blocks),
 // ordered and analyzed once, refactored numerically for each new NT scaling,
 // and solved with iterative refinement against the unregularized matrix.
@@ -36,8 +37,11 @@ class KktSolver {
   // Builds and analyzes the pattern for A (p x n) and G (m x n, m =
   // cones.dimension()), both compressed. Keeps references to A, G and cones,
   // which must outlive this object and keep their patterns.
+  // `quadratic`, when not null, is the diagonal Q of the x block (n entries,
+  // kept by reference like A and G): the matrix's x block is then Q + delta.
   KktSolver(const SparseMatrix& A, const SparseMatrix& G, const ConeSet& cones,
-            int dense_cone_max_dimension, double static_regularization, double cone_regularization);
+            int dense_cone_max_dimension, double static_regularization, double cone_regularization,
+            const Eigen::VectorXd* quadratic = nullptr);
 
   // Copies the current values of A and G into the factorization matrix.
   void UpdateMatrices();
@@ -65,6 +69,7 @@ class KktSolver {
   const SparseMatrix& A_;
   const SparseMatrix& G_;
   const ConeSet& cones_;
+  const Eigen::VectorXd* quadratic_ = nullptr;
   const NtScaling* scaling_ = nullptr;
   int n_, p_, m_;
   int dense_max_;

@@ -207,6 +207,25 @@ void ProblemBuilder::AddObjective(const AffineExpression& e) {
   objective_ += e;
 }
 
+void ProblemBuilder::AddSquaredTerm(const AffineExpression& e, double weight) {
+  Check(e, "AddSquaredTerm");
+  if (e.terms.size() != 1) {
+    throw ApiError(
+        fmt::format("ProblemBuilder::AddSquaredTerm: the expression has {} variable "
+                    "terms, one expected",
+                    e.terms.size()));
+  }
+  if (!(weight >= 0.0) || !std::isfinite(weight)) {
+    throw ApiError(fmt::format(
+        "ProblemBuilder::AddSquaredTerm: weight = {} must be a finite number >= 0", weight));
+  }
+  const int v = e.terms.front().variable;
+  const double a = e.terms.front().coefficient;
+  quadratic_.emplace_back(v, 2.0 * weight * a * a);
+  objective_.Add(v, 2.0 * weight * a * e.constant);
+  objective_.constant += weight * e.constant * e.constant;
+}
+
 int ProblemBuilder::AddQuadraticObjective(const SparseMatrix& P, const Eigen::VectorXd& q,
                                           const std::vector<int>& variables) {
   const auto k = static_cast<Eigen::Index>(variables.size());
@@ -299,6 +318,10 @@ Problem ProblemBuilder::Build() const {
   pr.c.setZero(n);
   for (const auto& t : objective_.terms) pr.c(t.variable) += t.coefficient;
   pr.objective_constant = objective_.constant;
+  if (!quadratic_.empty()) {
+    pr.quadratic.setZero(n);
+    for (const auto& [v, qv] : quadratic_) pr.quadratic(v) += qv;
+  }
   std::vector<Eigen::Triplet<double, int>> a, g;
   const auto p = static_cast<Eigen::Index>(equalities_.size());
   pr.b.setZero(p);

@@ -86,6 +86,13 @@ class ProblemBuilder {
   int AddQuadraticObjective(const SparseMatrix& P, const Eigen::VectorXd& q,
                             const std::vector<int>& variables);
 
+  // Adds weight * e(x)^2 to the objective, e an affine expression of one
+  // variable (a x_v + b): the solver's quadratic diagonal gets 2 weight a^2,
+  // c gets 2 weight a b and the constant weight b^2, with no cone. weight >=
+  // 0. Throws corridor::ApiError if e has other than one variable term or
+  // weight is negative or not finite.
+  void AddSquaredTerm(const AffineExpression& e, double weight);
+
   // e(x) = 0.
   void AddEquality(const AffineExpression& e);
   // e(x) <= 0.
@@ -119,6 +126,7 @@ class ProblemBuilder {
 
   int num_variables_ = 0;
   AffineExpression objective_;
+  std::vector<std::pair<int, double>> quadratic_;  // (variable, q_v) terms of the diagonal
   std::vector<AffineExpression> equalities_;
   std::vector<AffineExpression> nonnegative_;  // each must be >= 0
   std::vector<std::vector<AffineExpression>> cones_;

@@ -93,6 +93,16 @@ void Problem::Validate() const {
     throw ApiError(fmt::format("Problem: the cones have total dimension {} but G has {} rows",
                                cones.Dimension(), G.rows()));
   }
+  if (quadratic.size() != 0 && quadratic.size() != n) {
+    throw ApiError(fmt::format("Problem: quadratic has {} entries but c has {} (0 or n expected)",
+                               quadratic.size(), n));
+  }
+  for (Eigen::Index j = 0; j < quadratic.size(); ++j) {
+    if (!(quadratic(j) >= 0.0) || !std::isfinite(quadratic(j))) {
+      throw ApiError(
+          fmt::format("Problem: quadratic[{}] = {} must be a finite number >= 0", j, quadratic(j)));
+    }
+  }
   if (!AllFinite(c)) throw ApiError("Problem: c has a non-finite entry");
   if (!AllFinite(b)) throw ApiError("Problem: b has a non-finite entry");
   if (!AllFinite(h)) throw ApiError("Problem: h has a non-finite entry");
@@ -178,6 +188,10 @@ struct Solver::Impl {
   // A_s = diag(ea) A diag(d), G_s = diag(eg) G diag(d), c_s = d o c, ...
   SparseMatrix A, G;
   Eigen::VectorXd c, b, h;
+  // The objective's quadratic diagonal, equilibrated (quad = d o d o q), and
+  // whether there is one.
+  Eigen::VectorXd quad;
+  bool quadratic = false;
   Eigen::VectorXd d, ea, eg;
   double objective_constant = 0.0;
   double norm_b = 0.0, norm_h = 0.0, norm_c = 0.0;  // unscaled, infinity norms
@@ -195,7 +209,7 @@ struct Solver::Impl {
   // The caller's data, unequilibrated, against which an infeasibility
   // certificate is checked before it is reported, and its workspaces.
   SparseMatrix A_orig, G_orig;
-  Eigen::VectorXd c_orig, b_orig, h_orig;
+  Eigen::VectorXd c_orig, b_orig, h_orig, quad_orig;
   Eigen::VectorXd cert_n, cert_p, cert_m;
   double setup_time_s = 0.0;
 
@@ -235,7 +249,8 @@ struct Solver::Impl {
 
   // Copies the caller's data into the equilibrated storage and equilibrates.
   void LoadData(const Eigen::VectorXd& c_in, const SparseMatrix& A_in, const Eigen::VectorXd& b_in,
-                const SparseMatrix& G_in, const Eigen::VectorXd& h_in) {
+                const SparseMatrix& G_in, const Eigen::VectorXd& h_in,
+                const Eigen::VectorXd& q_in) {
     std::copy(A_in.valuePtr(), A_in.valuePtr() + A_in.nonZeros(), A.valuePtr());
     std::copy(G_in.valuePtr(), G_in.valuePtr() + G_in.nonZeros(), G.valuePtr());
     std::copy(A_in.valuePtr(), A_in.valuePtr() + A_in.nonZeros(), A_orig.valuePtr());
@@ -256,6 +271,18 @@ struct Solver::Impl {
     c = c_in.cwiseProduct(d);
     b = b_in.cwiseProduct(ea);
     h = h_in.cwiseProduct(eg);
+    if (quadratic) {
+      quad_orig = q_in;
+      quad = q_in.cwiseProduct(d).cwiseProduct(d);
+    } else {
+      quad_orig.setZero(n);
+      quad.setZero(n);
+    }
+  }
+
+  // x' Q x in the equilibrated space (0 without a quadratic term).
+  double QuadraticForm(const Eigen::VectorXd& v) const {
+    return quadratic ? v.dot(quad.cwiseProduct(v)) : 0.0;
   }
 
   // Ruiz equilibration: repeatedly divide each column of [A; G] and each row
@@ -326,17 +353,19 @@ struct Solver::Impl {
       aty_gtz(j) = sum;
     }
     rx = aty_gtz + tau * c;
+    if (quadratic) rx += quad.cwiseProduct(x);
     ry = ax - tau * b;
     rz = gx + s - tau * h;
-    rtau = kappa + c.dot(x) + b.dot(y) + h.dot(z);
+    rtau = kappa + c.dot(x) + b.dot(y) + h.dot(z) + QuadraticForm(x) / tau;
   }
 
   Metrics Evaluate() const {
     Metrics mt;
     const double cx = c.dot(x);
     const double by_hz = b.dot(y) + h.dot(z);
-    mt.primal_objective = cx / tau;
-    mt.dual_objective = -by_hz / tau;
+    const double half_xqx = 0.5 * QuadraticForm(x) / tau;
+    mt.primal_objective = (half_xqx + cx) / tau;
+    mt.dual_objective = (-half_xqx - by_hz) / tau;
     const double norm_x = ScaledInfNorm(x, d, false) / tau;
     const double norm_s = ScaledInfNorm(s, eg, true) / tau;
     const double norm_y = ScaledInfNorm(y, ea, false) / tau;
@@ -361,6 +390,7 @@ struct Solver::Impl {
       double res = 0.0;
       for (int i = 0; i < p; ++i) res = std::max(res, std::abs(ax(i) / ea(i)));
       for (int i = 0; i < m; ++i) res = std::max(res, std::abs((gx(i) + s(i)) / eg(i)));
+      if (quadratic) res = std::max(res, ScaledInfNorm(quad.cwiseProduct(x), d, true));
       mt.dual_infeasibility = res / (-cx);
     }
     return mt;
@@ -440,10 +470,24 @@ struct Solver::Impl {
   // for the combined one) and the tau and kappa right-hand sides, forms the
   // full direction (dx, dy, dz, ds, dtau, dkappa).
   void AssembleDirection(double eta_r, double d_tau, double d_kappa, double& dtau, double& dkappa) {
-    const double num = d_tau - d_kappa / tau - c.dot(sol2.head(n)) - b.dot(sol2.segment(n, p)) -
-                       h.dot(sol2.tail(m));
-    const double den =
+    // With a quadratic objective the tau row carries x'Qx / tau, whose
+    // linearization adds 2 Q xi to c (xi = x / tau) and -xi'Q xi to the
+    // coefficient of dtau.
+    double num = d_tau - d_kappa / tau - c.dot(sol2.head(n)) - b.dot(sol2.segment(n, p)) -
+                 h.dot(sol2.tail(m));
+    double den =
         c.dot(sol1.head(n)) + b.dot(sol1.segment(n, p)) + h.dot(sol1.tail(m)) - kappa / tau;
+    if (quadratic) {
+      double q_xi_2 = 0.0, q_xi_1 = 0.0, xi_q_xi = 0.0;
+      for (int j = 0; j < n; ++j) {
+        const double q_xi = quad(j) * x(j) / tau;
+        q_xi_2 += q_xi * sol2(j);
+        q_xi_1 += q_xi * sol1(j);
+        xi_q_xi += q_xi * x(j) / tau;
+      }
+      num -= 2.0 * q_xi_2;
+      den += 2.0 * q_xi_1 - xi_q_xi;
+    }
     dtau = num / den;
     dx = sol2.head(n) + dtau * sol1.head(n);
     dy = sol2.segment(n, p) + dtau * sol1.segment(n, p);
@@ -511,6 +555,7 @@ struct Solver::Impl {
       }
       double gs = 0.0;
       for (int i = 0; i < m; ++i) gs = std::max(gs, std::abs(tmp2(i) + cert_m(i)));
+      if (quadratic) gs = std::max(gs, quad_orig.cwiseProduct(cert_n).lpNorm<Eigen::Infinity>());
       residual = std::max(
           {p > 0 ? cert_p.lpNorm<Eigen::Infinity>() : 0.0, gs, std::abs(c_orig.dot(cert_n) + 1.0)});
       violation = std::max(0.0, cones.MinIdentityShift(cert_m));
@@ -692,15 +737,16 @@ Solver::Solver(const Problem& problem, const Settings& settings) {
   im.A_orig = im.A;
   im.G_orig = im.G;
   im.objective_constant = problem.objective_constant;
+  im.quadratic = problem.quadratic.size() != 0;
   im.Allocate();
   SparseMatrix a_in = problem.A;
   SparseMatrix g_in = problem.G;
   a_in.makeCompressed();
   g_in.makeCompressed();
-  im.LoadData(problem.c, a_in, problem.b, g_in, problem.h);
-  im.kkt =
-      std::make_unique<KktSolver>(im.A, im.G, im.cones, settings.dense_cone_max_dimension,
-                                  settings.static_regularization, settings.cone_regularization);
+  im.LoadData(problem.c, a_in, problem.b, g_in, problem.h, problem.quadratic);
+  im.kkt = std::make_unique<KktSolver>(im.A, im.G, im.cones, settings.dense_cone_max_dimension,
+                                       settings.static_regularization, settings.cone_regularization,
+                                       im.quadratic ? &im.quad : nullptr);
   im.setup_time_s = SecondsSince(start);
 }
 
@@ -741,7 +787,7 @@ void Solver::UpdateData(const Eigen::VectorXd& c, const SparseMatrix& A, const E
   if (!AllFinite(c) || !AllFinite(b) || !AllFinite(h) || !AllFinite(*a_in) || !AllFinite(*g_in)) {
     throw ApiError("Solver::UpdateData: the data have a non-finite entry");
   }
-  im.LoadData(c, *a_in, b, *g_in, h);
+  im.LoadData(c, *a_in, b, *g_in, h, im.quad_orig);
   im.kkt->UpdateMatrices();
   im.setup_time_s = SecondsSince(start);
 }

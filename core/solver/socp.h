@@ -3,7 +3,7 @@
 //
 // Standard conic form:
 //
-//   minimize    c'x + objective_constant
+//   minimize    (1/2) sum_j q_j x_j^2 + c'x + objective_constant
 //   subject to  A x = b
 //               G x + s = h,   s in K
 //
@@ -43,9 +43,12 @@ struct Cones {
 };
 
 // A problem in standard conic form (see the file comment). A is p x n, G is
-// m x n with m == cones.Dimension(); b has p entries, h has m, c has n.
+// m x n with m == cones.Dimension(); b has p entries, h has m, c has n;
+// quadratic (the diagonal q of the objective's quadratic term) is empty (a
+// linear objective) or has n entries >= 0.
 struct Problem {
   Eigen::VectorXd c;
+  Eigen::VectorXd quadratic;
   SparseMatrix A;
   Eigen::VectorXd b;
   SparseMatrix G;

@@ -192,6 +192,27 @@ TEST(Cbf, WriteReadRoundTripSolvesToTheSameObjective) {
   EXPECT_NEAR(replay.objective, k.optimal_value, 1e-6 * (1 + std::abs(k.optimal_value)));
 }
 
+// CBF has no quadratic objective: a problem with a quadratic diagonal is
+// written with one epigraph cone per nonzero q_j, and the file solves to the
+// same optimum (to the epigraph form's accuracy in x, sqrt of the gap).
+TEST(Cbf, AQuadraticDiagonalIsWrittenAsEpigraphCones) {
+  testing::KnownSolution k = testing::RandomFeasible(10, 2, Cones{4, {3}}, 31, 32);
+  k.problem.quadratic = Eigen::VectorXd::LinSpaced(10, 0.0, 2.0);  // q_0 = 0: no cone
+  const CbfModel model = FromProblem(k.problem);
+  EXPECT_EQ(model.num_variables, 10 + 9);
+  EXPECT_EQ(model.num_constraints, 2 + static_cast<int>(k.problem.G.rows()) + 3 * 9);
+  std::stringstream text;
+  WriteCbf(model, text);
+  const StandardFormProgram p = ToStandardForm(ParseCbf(text, "quadratic"));
+  EXPECT_EQ(p.problem.quadratic.size(), 0);
+  const Result direct = Solve(k.problem);
+  const Result replay = Solve(p.problem);
+  ASSERT_EQ(direct.status, Status::kOptimal);
+  ASSERT_EQ(replay.status, Status::kOptimal);
+  EXPECT_NEAR(replay.objective, direct.objective, 1e-7 * (1 + std::abs(direct.objective)));
+  EXPECT_LT((replay.x.head(10) - direct.x).lpNorm<Eigen::Infinity>(), 1e-3);
+}
+
 TEST(Cbf, SuiteFileRoundTripsThroughAFile) {
   const std::string source = CORRIDOR_SHARED_DIR "/socp-suite/mm-HS118.cbf";
   const CbfModel model = ReadCbfFile(source);

@@ -80,6 +80,58 @@ TEST(ProblemBuilder, ProjectionOntoAHyperplaneIsAnalytic) {
   EXPECT_LT((rt.x.head(4) - expected).norm(), 1e-5);
 }
 
+// The same projection with squared terms (the solver's quadratic diagonal,
+// no epigraph): x comes out to the solver's tolerance, not its square root.
+TEST(ProblemBuilder, SquaredTermsGiveTheProjectionToFullAccuracy) {
+  const Eigen::Vector4d x0(0.3, -1.0, 2.0, 0.7);
+  ProblemBuilder b;
+  const int x = b.AddVariables(4);
+  AffineExpression sum(-1.0);
+  for (int j = 0; j < 4; ++j) {
+    AffineExpression e(-x0(j));
+    e.Add(x + j, 1.0);
+    b.AddSquaredTerm(e, 0.5);  // 0.5 (x_j - x0_j)^2
+    sum.Add(x + j, 1.0);
+  }
+  b.AddEquality(sum);
+  const Problem pr = b.Build();
+  EXPECT_EQ(pr.quadratic, Eigen::Vector4d::Ones());
+  EXPECT_EQ(pr.c, -x0);
+  EXPECT_DOUBLE_EQ(pr.objective_constant, 0.5 * x0.squaredNorm());
+  EXPECT_TRUE(pr.cones.second_order.empty());
+  const Result r = Solve(pr);
+  ASSERT_EQ(r.status, Status::kOptimal);
+  const Eigen::Vector4d expected = x0 - Eigen::Vector4d::Constant((x0.sum() - 1.0) / 4.0);
+  EXPECT_LT((r.x - expected).norm(), 1e-8);
+  EXPECT_NEAR(r.objective, 0.5 * (expected - x0).squaredNorm(), 1e-9);
+  // Terms on one variable add up; weights scale the coefficient squared.
+  ProblemBuilder twice;
+  const int v = twice.AddVariables(1);
+  AffineExpression e(1.0);
+  e.Add(v, 3.0);
+  twice.AddSquaredTerm(e, 2.0);  // 2 (3 v + 1)^2 = 18 v^2 + 12 v + 2
+  twice.AddSquaredTerm(AffineExpression::Variable(v), 1.0);
+  const Problem p2 = twice.Build();
+  EXPECT_DOUBLE_EQ(p2.quadratic(0), 2.0 * 18.0 + 2.0);
+  EXPECT_DOUBLE_EQ(p2.c(0), 12.0);
+  EXPECT_DOUBLE_EQ(p2.objective_constant, 2.0);
+}
+
+TEST(ProblemBuilder, SquaredTermsRejectBadExpressionsAndWeights) {
+  ProblemBuilder b;
+  const int x = b.AddVariables(2);
+  AffineExpression two;
+  two.Add(x, 1.0);
+  two.Add(x + 1, 1.0);
+  EXPECT_THROW(b.AddSquaredTerm(two, 1.0), ApiError);
+  EXPECT_THROW(b.AddSquaredTerm(AffineExpression(1.0), 1.0), ApiError);
+  EXPECT_THROW(b.AddSquaredTerm(AffineExpression::Variable(x), -1.0), ApiError);
+  EXPECT_THROW(
+      b.AddSquaredTerm(AffineExpression::Variable(x), std::numeric_limits<double>::infinity()),
+      ApiError);
+  EXPECT_THROW(b.AddSquaredTerm(AffineExpression::Variable(x + 2), 1.0), ApiError);
+}
+
 TEST(ProblemBuilder, BoxConstrainedLeastSquaresMatchesTheClippedSolution) {
   // min 0.5 x'diag(d)x - q'x with bounds: separable, x_i = clip(q_i / d_i).
   const Eigen::Vector3d d(1.0, 4.0, 0.5);

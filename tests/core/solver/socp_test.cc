@@ -10,6 +10,7 @@
 
 #include "core/common/error.h"
 #include "core/solver/cbf.h"
+#include "core/solver/problem_builder.h"
 #include "tests/core/solver/test_problems.h"
 
 // Counts every heap allocation of the test program, so that a test can check
@@ -475,6 +476,174 @@ TEST(SocpSolver, OverflowingDataEndsNumericalError) {
     EXPECT_NO_THROW(r = Solve(pr));
     EXPECT_EQ(r.status, Status::kNumericalError) << big << ": " << ToString(r.status);
   }
+}
+
+// The quadratic diagonal: min (1/2) sum q_j x_j^2 + c'x s.t. sum x_j = 1 has
+// the closed form x_j = -(c_j + y) / q_j with y = -(1 + sum c_j / q_j) /
+// sum(1 / q_j) (stationarity q_j x_j + c_j + y = 0 and the equality).
+TEST(SocpQuadratic, EqualityConstrainedQpMatchesTheClosedForm) {
+  const Eigen::Vector4d q(1.0, 4.0, 0.25, 2.0);
+  const Eigen::Vector4d c(0.5, -1.0, 2.0, 0.0);
+  Problem pr;
+  pr.c = c;
+  pr.quadratic = q;
+  pr.A = Dense(Eigen::MatrixXd::Ones(1, 4));
+  pr.b = Eigen::VectorXd::Ones(1);
+  pr.G.resize(0, 4);
+  pr.h.resize(0);
+  const Result r = Solve(pr);
+  ASSERT_EQ(r.status, Status::kOptimal);
+  const double y = -(1.0 + c.cwiseQuotient(q).sum()) / q.cwiseInverse().sum();
+  const Eigen::Vector4d x = -(c.array() + y).matrix().cwiseQuotient(q);
+  EXPECT_LT((r.x - x).lpNorm<Eigen::Infinity>(), 1e-7);
+  EXPECT_NEAR(r.objective, 0.5 * x.dot(q.cwiseProduct(x)) + c.dot(x), 1e-8);
+  EXPECT_NEAR(r.y(0), y, 1e-6);
+  EXPECT_NEAR(r.dual_objective, r.objective, 1e-7);
+}
+
+// The projection of a onto the unit ball, min (1/2) ||x - a||^2 s.t.
+// ||x|| <= 1, is a / ||a|| for ||a|| > 1; the bound's multiplier is ||a|| -
+// 1 (stationarity x - a + z1 x / ||x|| = 0 with the cone's dual z).
+TEST(SocpQuadratic, ProjectionOntoTheBallIsAnalytic) {
+  const Eigen::Vector3d a(1.5, -2.0, 0.5);
+  ProblemBuilder b;
+  const int x = b.AddVariables(3);
+  std::vector<AffineExpression> cone{AffineExpression(1.0)};
+  for (int j = 0; j < 3; ++j) {
+    AffineExpression e(-a(j));
+    e.Add(x + j, 1.0);
+    b.AddSquaredTerm(e, 0.5);
+    cone.push_back(AffineExpression::Variable(x + j));
+  }
+  b.AddSecondOrderCone(cone);
+  const Problem pr = b.Build();
+  ASSERT_EQ(pr.quadratic.size(), 3);
+  const Result r = Solve(pr);
+  ASSERT_EQ(r.status, Status::kOptimal);
+  EXPECT_LT((r.x - a / a.norm()).lpNorm<Eigen::Infinity>(), 1e-7);
+  EXPECT_NEAR(r.objective, 0.5 * (a.norm() - 1.0) * (a.norm() - 1.0), 1e-7);
+  EXPECT_NEAR(r.z(0), a.norm() - 1.0, 1e-6);
+}
+
+// A second method: the same random QPs (random feasible cone constraints,
+// a diagonal quadratic cost) with the cost written as epigraph cones
+// (ProblemBuilder::AddQuadraticObjective) reach the same optimum.
+TEST(SocpQuadratic, AgreesWithTheEpigraphFormulation) {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const KnownSolution base = RandomFeasible(12, 3, Cones{5, {3, 4}}, 300 + seed, 1);
+    Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(12, 0.5, 3.0);
+    q(static_cast<Eigen::Index>(seed)) = 0.0;  // a variable with no quadratic term
+    Problem quadratic = base.problem;
+    quadratic.quadratic = q;
+    const Result rq = Solve(quadratic);
+    ASSERT_EQ(rq.status, Status::kOptimal) << "seed " << seed;
+    // Epigraph form: the same data, t >= (1/2) x'diag(q) x as a rotated cone.
+    ProblemBuilder b;
+    const int x = b.AddVariables(12);
+    const Problem& p0 = base.problem;
+    for (int i = 0; i < p0.A.rows(); ++i) {
+      AffineExpression e(-p0.b(i));
+      for (int j = 0; j < 12; ++j)
+        if (p0.A.coeff(i, j) != 0.0) e.Add(x + j, p0.A.coeff(i, j));
+      b.AddEquality(e);
+    }
+    auto row = [&](int i) {  // h_i - G_i x
+      AffineExpression e(p0.h(i));
+      for (int j = 0; j < 12; ++j)
+        if (p0.G.coeff(i, j) != 0.0) e.Add(x + j, -p0.G.coeff(i, j));
+      return e;
+    };
+    for (int i = 0; i < p0.cones.nonnegative; ++i) b.AddInequality(-1.0 * row(i));
+    int offset = p0.cones.nonnegative;
+    for (const int dim : p0.cones.second_order) {
+      std::vector<AffineExpression> cone;
+      for (int r = 0; r < dim; ++r) cone.push_back(row(offset + r));
+      b.AddSecondOrderCone(cone);
+      offset += dim;
+    }
+    AffineExpression linear(p0.objective_constant);
+    for (int j = 0; j < 12; ++j) linear.Add(x + j, p0.c(j));
+    b.AddObjective(linear);
+    std::vector<int> vars(12);
+    for (int j = 0; j < 12; ++j) vars[static_cast<std::size_t>(j)] = x + j;
+    b.AddQuadraticObjective(SparseMatrix(q.asDiagonal()), Eigen::VectorXd::Zero(12), vars);
+    const Result re = Solve(b.Build());
+    ASSERT_EQ(re.status, Status::kOptimal) << "seed " << seed;
+    EXPECT_NEAR(rq.objective, re.objective, 1e-6 * (1.0 + std::abs(re.objective)))
+        << "seed " << seed;
+    EXPECT_LT((rq.x - re.x.head(12)).lpNorm<Eigen::Infinity>(), 1e-4) << "seed " << seed;
+  }
+}
+
+// min -x s.t. x >= 0 is unbounded without a quadratic term (a dual
+// certificate) and has the optimum x = 1 with (1/2) x^2.
+TEST(SocpQuadratic, TheQuadraticTermBoundsAnUnboundedLp) {
+  Problem pr;
+  pr.c = -Eigen::VectorXd::Ones(1);
+  pr.A.resize(0, 1);
+  pr.b.resize(0);
+  pr.G = Dense(-Eigen::MatrixXd::Ones(1, 1));
+  pr.h = Eigen::VectorXd::Zero(1);
+  pr.cones.nonnegative = 1;
+  EXPECT_EQ(Solve(pr).status, Status::kDualInfeasible);
+  pr.quadratic = Eigen::VectorXd::Zero(1);  // present but zero: still unbounded
+  EXPECT_EQ(Solve(pr).status, Status::kDualInfeasible);
+  pr.quadratic = Eigen::VectorXd::Ones(1);
+  const Result r = Solve(pr);
+  ASSERT_EQ(r.status, Status::kOptimal);
+  EXPECT_NEAR(r.x(0), 1.0, 1e-7);
+  EXPECT_NEAR(r.objective, -0.5, 1e-8);
+}
+
+TEST(SocpQuadratic, UpdateDataKeepsTheQuadraticTerm) {
+  Problem pr;
+  pr.c = Eigen::Vector2d(1.0, -1.0);
+  pr.quadratic = Eigen::Vector2d(2.0, 1.0);
+  pr.A = Dense(Eigen::MatrixXd::Ones(1, 2));
+  pr.b = Eigen::VectorXd::Ones(1);
+  pr.G.resize(0, 2);
+  pr.h.resize(0);
+  Solver solver(pr);
+  ASSERT_EQ(solver.Solve().status, Status::kOptimal);
+  // New c = 0: x = argmin x1^2 + x2^2 / 2 on x1 + x2 = 1, i.e. (1/3, 2/3).
+  solver.UpdateData(Eigen::Vector2d::Zero(), pr.A, pr.b, pr.G, pr.h);
+  const Result r = solver.Solve();
+  ASSERT_EQ(r.status, Status::kOptimal);
+  EXPECT_NEAR(r.x(0), 1.0 / 3.0, 1e-7);
+  EXPECT_NEAR(r.x(1), 2.0 / 3.0, 1e-7);
+}
+
+TEST(SocpQuadratic, ValidateRejectsABadDiagonal) {
+  Problem pr;
+  pr.c = Eigen::Vector2d(1.0, 1.0);
+  pr.A.resize(0, 2);
+  pr.b.resize(0);
+  pr.G.resize(0, 2);
+  pr.h.resize(0);
+  pr.quadratic = Eigen::Vector3d(1.0, 1.0, 1.0);
+  EXPECT_THROW(
+      {
+        try {
+          pr.Validate();
+        } catch (const ApiError& e) {
+          EXPECT_NE(std::string(e.what()).find("quadratic has 3 entries"), std::string::npos);
+          throw;
+        }
+      },
+      ApiError);
+  pr.quadratic = Eigen::Vector2d(1.0, -1.0);
+  EXPECT_THROW(
+      {
+        try {
+          pr.Validate();
+        } catch (const ApiError& e) {
+          EXPECT_NE(std::string(e.what()).find("quadratic[1] = -1"), std::string::npos);
+          throw;
+        }
+      },
+      ApiError);
+  pr.quadratic = Eigen::Vector2d(1.0, std::nan(""));
+  EXPECT_THROW(pr.Validate(), ApiError);
 }
 
 TEST(SocpSettings, ValidateNamesTheBadSetting) {
