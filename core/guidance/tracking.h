@@ -21,8 +21,9 @@
 //              |dsigma| <= the bank-error bound,
 //              sign(sigma_r + dsigma) = sign(sigma_r) (optional, default on),
 //              ||dx_i ./ epsilon|| <= 1 (the state-error tolerance),
-// is solved as an SOCP through Corridor's solver (rotated-cone epigraphs of
-// the quadratic terms). Its bank history is applied on [t_k, t_k+1].
+// is solved by Corridor's solver, the quadratic cost as its diagonal
+// quadratic objective (socp::Problem::quadratic) and the rest as cones. Its
+// bank history is applied on [t_k, t_k+1].
 //
 // That is Corridor's law (TrackingLaw::kCorridor). The printed law
 // (TrackingLaw::kPrinted, Problem 6.1 with the bank angle as the control) is
