@@ -248,9 +248,10 @@ struct Solver::Impl {
   }
 
   // Copies the caller's data into the equilibrated storage and equilibrates.
+  // The quadratic diagonal, quad_orig, is the construction's and is only
+  // re-equilibrated here.
   void LoadData(const Eigen::VectorXd& c_in, const SparseMatrix& A_in, const Eigen::VectorXd& b_in,
-                const SparseMatrix& G_in, const Eigen::VectorXd& h_in,
-                const Eigen::VectorXd& q_in) {
+                const SparseMatrix& G_in, const Eigen::VectorXd& h_in) {
     std::copy(A_in.valuePtr(), A_in.valuePtr() + A_in.nonZeros(), A.valuePtr());
     std::copy(G_in.valuePtr(), G_in.valuePtr() + G_in.nonZeros(), G.valuePtr());
     std::copy(A_in.valuePtr(), A_in.valuePtr() + A_in.nonZeros(), A_orig.valuePtr());
@@ -272,10 +273,8 @@ struct Solver::Impl {
     b = b_in.cwiseProduct(ea);
     h = h_in.cwiseProduct(eg);
     if (quadratic) {
-      quad_orig = q_in;
-      quad = q_in.cwiseProduct(d).cwiseProduct(d);
+      quad = quad_orig.cwiseProduct(d).cwiseProduct(d);
     } else {
-      quad_orig.setZero(n);
       quad.setZero(n);
     }
   }
@@ -390,7 +389,9 @@ struct Solver::Impl {
       double res = 0.0;
       for (int i = 0; i < p; ++i) res = std::max(res, std::abs(ax(i) / ea(i)));
       for (int i = 0; i < m; ++i) res = std::max(res, std::abs((gx(i) + s(i)) / eg(i)));
-      if (quadratic) res = std::max(res, ScaledInfNorm(quad.cwiseProduct(x), d, true));
+      if (quadratic) {  // Q x = 0 too, in the caller's units (no temporary in the loop)
+        for (int j = 0; j < n; ++j) res = std::max(res, std::abs(quad(j) * x(j) / d(j)));
+      }
       mt.dual_infeasibility = res / (-cx);
     }
     return mt;
@@ -738,12 +739,17 @@ Solver::Solver(const Problem& problem, const Settings& settings) {
   im.G_orig = im.G;
   im.objective_constant = problem.objective_constant;
   im.quadratic = problem.quadratic.size() != 0;
+  if (im.quadratic) {
+    im.quad_orig = problem.quadratic;
+  } else {
+    im.quad_orig.setZero(im.n);
+  }
   im.Allocate();
   SparseMatrix a_in = problem.A;
   SparseMatrix g_in = problem.G;
   a_in.makeCompressed();
   g_in.makeCompressed();
-  im.LoadData(problem.c, a_in, problem.b, g_in, problem.h, problem.quadratic);
+  im.LoadData(problem.c, a_in, problem.b, g_in, problem.h);
   im.kkt = std::make_unique<KktSolver>(im.A, im.G, im.cones, settings.dense_cone_max_dimension,
                                        settings.static_regularization, settings.cone_regularization,
                                        im.quadratic ? &im.quad : nullptr);
@@ -787,7 +793,7 @@ void Solver::UpdateData(const Eigen::VectorXd& c, const SparseMatrix& A, const E
   if (!AllFinite(c) || !AllFinite(b) || !AllFinite(h) || !AllFinite(*a_in) || !AllFinite(*g_in)) {
     throw ApiError("Solver::UpdateData: the data have a non-finite entry");
   }
-  im.LoadData(c, *a_in, b, *g_in, h, im.quad_orig);
+  im.LoadData(c, *a_in, b, *g_in, h);
   im.kkt->UpdateMatrices();
   im.setup_time_s = SecondsSince(start);
 }

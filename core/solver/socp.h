@@ -191,7 +191,8 @@ class Solver {
   // (outer and inner index arrays) as the matrices the solver was built with;
   // explicit zeros count as nonzeros. The symbolic analysis is reused. Throws
   // corridor::ApiError on a dimension or pattern mismatch or non-finite data
-  // (the solver keeps its previous data then).
+  // (the solver keeps its previous data then). The quadratic diagonal
+  // (Problem::quadratic) is the construction's and is kept.
   void UpdateData(const Eigen::VectorXd& c, const SparseMatrix& A, const Eigen::VectorXd& b,
                   const SparseMatrix& G, const Eigen::VectorXd& h);
   // Replaces only the objective constant.
