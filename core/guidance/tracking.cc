@@ -236,16 +236,16 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
   // dimensionless units; trapezoid weights w), and the terminal cost P
   // |e_M|^2. Under the printed law the running cost is w dt (Q |e_i|^2 + R
   // sigma_err_i^2) with e_i the six flight states, and P weighs those six.
+  const double bank_weight = printed ? settings.control_weight : settings.bank_state_weight;
+  const double time_unit = s.time_s();
   for (int i = 0; i < nodes; ++i) {
     const double w = (i == 0 || i == m ? 0.5 : 1.0) * dt;
-    const double bank_weight = printed ? settings.control_weight : settings.bank_state_weight;
     const auto k = static_cast<std::size_t>(i);
     for (int j = 0; j < 7; ++j) {
       const double weight = w * (j == models::kSigma ? bank_weight : settings.state_weight);
       b.AddSquaredTerm(entry(off[k][j], {{v.state(i, j), 1.0}}), weight);
     }
     if (!printed) {
-      const double time_unit = s.time_s();
       b.AddSquaredTerm(entry(uoff[k] / time_unit, {{v.bank_rate(i), 1.0 / time_unit}}),
                        w * settings.control_weight);
     }
