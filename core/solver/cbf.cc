@@ -486,8 +486,12 @@ CbfModel FromProblem(const Problem& problem) {
   for (const int q : problem.cones.second_order) {
     model.constraint_cones.push_back({CbfDomain::kQuadratic, q});
   }
+  // A variable with a quadratic term carries its linear cost inside its
+  // epigraph (below), so only the others' costs are listed here.
+  const bool has_quadratic = problem.quadratic.size() != 0;
   for (int j = 0; j < n; ++j) {
-    if (problem.c(j) != 0.0) model.objective_a.emplace_back(j, problem.c(j));
+    const bool squared = has_quadratic && problem.quadratic(j) != 0.0;
+    if (problem.c(j) != 0.0 && !squared) model.objective_a.emplace_back(j, problem.c(j));
   }
   model.objective_b = problem.objective_constant;
   for (int j = 0; j < n; ++j) {
@@ -504,22 +508,31 @@ CbfModel FromProblem(const Problem& problem) {
   for (int i = 0; i < m; ++i) {
     if (problem.h(i) != 0.0) model.b.emplace_back(p + i, problem.h(i));
   }
-  // The quadratic diagonal (CBF has no quadratic objective): each term
-  // (1/2) q_j x_j^2 becomes an epigraph variable t_j in the objective and the
-  // cone ((t_j + 1)/sqrt2, (t_j - 1)/sqrt2, sqrt(q_j) x_j), that is 2 t_j >=
-  // q_j x_j^2.
+  // The quadratic diagonal (CBF has no quadratic objective): each variable's
+  // (1/2) q_j x_j^2 + c_j x_j, completed to (1/2) q_j (x_j - x0_j)^2 -
+  // (1/2) q_j x0_j^2 with x0_j = -c_j / q_j, becomes an epigraph variable t_j
+  // in the objective, the constant in the objective constant, and the cone
+  // ((t_j + 1)/sqrt2, (t_j - 1)/sqrt2, sqrt(q_j) (x_j - x0_j)), that is
+  // 2 t_j >= q_j (x_j - x0_j)^2. Completing the square keeps t_j small when
+  // the problem's squared terms are about a large offset (a proximal term
+  // about a reference), where t_j >= (1/2) q_j x_j^2 would leave two large
+  // terms to cancel in the objective.
   int epigraphs = 0;
   const double r = 1.0 / std::sqrt(2.0);
   for (int j = 0; j < static_cast<int>(problem.quadratic.size()); ++j) {
-    if (problem.quadratic(j) == 0.0) continue;
+    const double q = problem.quadratic(j);
+    if (q == 0.0) continue;
     const int t = n + epigraphs;
     const int row = p + m + 3 * epigraphs;
+    const double x0 = -problem.c(j) / q;
     model.objective_a.emplace_back(t, 1.0);
+    model.objective_b -= 0.5 * q * x0 * x0;
     model.a.emplace_back(row, t, r);
     model.b.emplace_back(row, r);
     model.a.emplace_back(row + 1, t, r);
     model.b.emplace_back(row + 1, -r);
-    model.a.emplace_back(row + 2, j, std::sqrt(problem.quadratic(j)));
+    model.a.emplace_back(row + 2, j, std::sqrt(q));
+    if (x0 != 0.0) model.b.emplace_back(row + 2, -std::sqrt(q) * x0);
     model.constraint_cones.push_back({CbfDomain::kQuadratic, 3});
     ++epigraphs;
   }

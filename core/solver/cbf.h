@@ -100,7 +100,9 @@ StandardFormProgram ToStandardForm(const CbfModel& model);
 // A quadratic diagonal (CBF has no quadratic objective) is written as one
 // epigraph variable t_j per nonzero q_j, after the problem's variables, in
 // the objective and in a Q block of three rows ((t_j + 1)/sqrt2, (t_j -
-// 1)/sqrt2, sqrt(q_j) x_j) after the problem's rows: the same optimum.
+// 1)/sqrt2, sqrt(q_j) (x_j - x0_j)) after the problem's rows, with x0_j =
+// -c_j / q_j (the square completed: c_j x_j leaves the objective and
+// -(1/2) q_j x0_j^2 joins its constant): the same objective and optimum.
 // Throws corridor::ApiError if problem.Validate() fails.
 CbfModel FromProblem(const Problem& problem);
 

@@ -284,9 +284,10 @@ struct Solver::Impl {
     return quadratic ? v.dot(quad.cwiseProduct(v)) : 0.0;
   }
 
-  // Ruiz equilibration: repeatedly divide each column of [A; G] and each row
-  // by the square root of its infinity norm. Rows of one second-order cone
-  // share one factor (their largest norm) so that the cone is preserved.
+  // Ruiz equilibration: repeatedly divide each column of [Q; A; G] (Q the
+  // quadratic diagonal, 0 without one) and each row of [A; G] by the square
+  // root of its infinity norm. Rows of one second-order cone share one factor
+  // (their largest norm) so that the cone is preserved.
   void Equilibrate() {
     Eigen::VectorXd col_norm(n), row_a(p), row_g(m);
     const double kMin = 1e-4, kMax = 1e4;
@@ -309,6 +310,12 @@ struct Solver::Impl {
           col_norm(j) = std::max(col_norm(j), v);
           row_g(it.row()) = std::max(row_g(it.row()), v);
         }
+      }
+      // The quadratic diagonal is part of column j of the KKT matrix (its
+      // equilibrated entry d_j^2 q_j), so a large q_j is scaled down with the
+      // rest of its column.
+      if (quadratic) {
+        for (int j = 0; j < n; ++j) col_norm(j) = std::max(col_norm(j), quad_orig(j) * d(j) * d(j));
       }
       for (int k = 0; k < cones.num_soc(); ++k) {
         const int o = cones.soc_offset(k);
@@ -374,8 +381,13 @@ struct Solver::Impl {
     mt.primal_residual = res_p / std::max(1.0, norm_b + norm_h + norm_x + norm_s);
     mt.dual_residual = res_d / std::max(1.0, norm_c + norm_y + norm_z);
     mt.gap = s.dot(z) / (tau * tau);
-    mt.relative_gap = mt.gap / std::max(1.0, std::min(std::abs(mt.primal_objective),
-                                                      std::abs(mt.dual_objective)));
+    // The objectives' size with and without the constant, the smaller
+    // (Settings: the stricter of the two readings).
+    const double size_without =
+        std::min(std::abs(mt.primal_objective), std::abs(mt.dual_objective));
+    const double size_with = std::min(std::abs(mt.primal_objective + objective_constant),
+                                      std::abs(mt.dual_objective + objective_constant));
+    mt.relative_gap = mt.gap / std::max(1.0, std::min(size_without, size_with));
     // A certificate is only considered when the embedding says so: kappa >
     // tau (tau -> 0 with kappa > 0 is infeasibility; kappa -> 0 with tau > 0
     // is optimality). Without this test the normalized residual of a nearly
@@ -762,8 +774,27 @@ Solver& Solver::operator=(Solver&&) noexcept = default;
 
 void Solver::UpdateData(const Eigen::VectorXd& c, const SparseMatrix& A, const Eigen::VectorXd& b,
                         const SparseMatrix& G, const Eigen::VectorXd& h) {
+  UpdateData(c, A, b, G, h, impl_->quadratic ? impl_->quad_orig : Eigen::VectorXd());
+}
+
+void Solver::UpdateData(const Eigen::VectorXd& c, const SparseMatrix& A, const Eigen::VectorXd& b,
+                        const SparseMatrix& G, const Eigen::VectorXd& h,
+                        const Eigen::VectorXd& quadratic) {
   const auto start = Clock::now();
   Impl& im = *impl_;
+  const Eigen::Index expected_quadratic = im.quadratic ? im.n : 0;
+  if (quadratic.size() != expected_quadratic) {
+    throw ApiError(fmt::format(
+        "Solver::UpdateData: quadratic has {} entries, {} expected (the construction's problem "
+        "{} a quadratic term)",
+        quadratic.size(), expected_quadratic, im.quadratic ? "had" : "had no"));
+  }
+  for (Eigen::Index j = 0; j < quadratic.size(); ++j) {
+    if (!(quadratic(j) >= 0.0) || !std::isfinite(quadratic(j))) {
+      throw ApiError(fmt::format(
+          "Solver::UpdateData: quadratic[{}] = {} must be a finite number >= 0", j, quadratic(j)));
+    }
+  }
   if (c.size() != im.n || b.size() != im.p || h.size() != im.m) {
     throw ApiError(fmt::format(
         "Solver::UpdateData: sizes c {}, b {}, h {} differ from the problem's {}, {}, {}", c.size(),
@@ -793,6 +824,7 @@ void Solver::UpdateData(const Eigen::VectorXd& c, const SparseMatrix& A, const E
   if (!AllFinite(c) || !AllFinite(b) || !AllFinite(h) || !AllFinite(*a_in) || !AllFinite(*g_in)) {
     throw ApiError("Solver::UpdateData: the data have a non-finite entry");
   }
+  if (im.quadratic && &quadratic != &im.quad_orig) im.quad_orig = quadratic;
   im.LoadData(c, *a_in, b, *g_in, h);
   im.kkt->UpdateMatrices();
   im.setup_time_s = SecondsSince(start);

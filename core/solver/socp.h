@@ -69,7 +69,12 @@ struct Settings {
   // normalized by 1 + the size of the data and iterates) are below
   // feasibility_tolerance and the gap s'z is below absolute_gap_tolerance or
   // s'z / max(1, min(|primal objective|, |dual objective|)) below
-  // relative_gap_tolerance. An infeasibility certificate is accepted only
+  // relative_gap_tolerance, the objectives taken both with and without
+  // Problem::objective_constant and the smaller size used (the stricter
+  // test). Without the constant alone, squared terms about a large offset (a
+  // proximal term about a reference) make both objectives large and the
+  // test loose although the objective as posed is small; with it alone, a
+  // large constant would do the same (HS21). An infeasibility certificate is accepted only
   // when the embedding points to infeasibility (kappa > tau) and its residual
   // in the caller's data is below infeasibility_tolerance: for a primal
   // certificate normalized to b'y + h'z = -1, ||A'y + G'z||_inf; for a dual
@@ -195,6 +200,14 @@ class Solver {
   // (Problem::quadratic) is the construction's and is kept.
   void UpdateData(const Eigen::VectorXd& c, const SparseMatrix& A, const Eigen::VectorXd& b,
                   const SparseMatrix& G, const Eigen::VectorXd& h);
+  // The same, and the quadratic diagonal replaced by `quadratic`: it must have
+  // n entries, finite and >= 0, when the construction's problem had a
+  // quadratic term, and none otherwise (the KKT pattern holds the diagonal
+  // only when it was there at construction). Entries may change to or from
+  // zero. Throws corridor::ApiError otherwise, keeping the previous data.
+  void UpdateData(const Eigen::VectorXd& c, const SparseMatrix& A, const Eigen::VectorXd& b,
+                  const SparseMatrix& G, const Eigen::VectorXd& h,
+                  const Eigen::VectorXd& quadratic);
   // Replaces only the objective constant.
   void UpdateObjectiveConstant(double objective_constant);
 

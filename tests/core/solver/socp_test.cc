@@ -613,6 +613,40 @@ TEST(SocpQuadratic, UpdateDataKeepsTheQuadraticTerm) {
   EXPECT_NEAR(r.x(1), 2.0 / 3.0, 1e-7);
 }
 
+// UpdateData with a new diagonal: min (1/2)(q1 x1^2 + q2 x2^2) on x1 + x2 = 1
+// has x = (q2, q1) / (q1 + q2), here with the diagonal changed twice (one
+// entry to zero: then x1 takes everything it can, x = (1, 0)), each against
+// the closed form. A diagonal of the wrong size, or one given to a solver
+// built without a quadratic term, is an ApiError that keeps the data.
+TEST(SocpQuadratic, UpdateDataReplacesTheQuadraticTerm) {
+  Problem pr;
+  pr.c = Eigen::Vector2d::Zero();
+  pr.quadratic = Eigen::Vector2d(2.0, 1.0);
+  pr.A = Dense(Eigen::MatrixXd::Ones(1, 2));
+  pr.b = Eigen::VectorXd::Ones(1);
+  pr.G.resize(0, 2);
+  pr.h.resize(0);
+  Solver solver(pr);
+  for (const Eigen::Vector2d& q : {Eigen::Vector2d(1.0, 4.0), Eigen::Vector2d(0.0, 3.0)}) {
+    solver.UpdateData(pr.c, pr.A, pr.b, pr.G, pr.h, q);
+    const Result r = solver.Solve();
+    ASSERT_EQ(r.status, Status::kOptimal) << q.transpose();
+    EXPECT_NEAR(r.x(0), q(1) / (q(0) + q(1)), 1e-7) << q.transpose();
+    EXPECT_NEAR(r.x(1), q(0) / (q(0) + q(1)), 1e-7) << q.transpose();
+    EXPECT_NEAR(r.objective, 0.5 * q(0) * q(1) / (q(0) + q(1)), 1e-8) << q.transpose();
+  }
+  EXPECT_THROW(solver.UpdateData(pr.c, pr.A, pr.b, pr.G, pr.h, Eigen::Vector3d::Ones()), ApiError);
+  EXPECT_THROW(solver.UpdateData(pr.c, pr.A, pr.b, pr.G, pr.h, Eigen::Vector2d(1.0, -1.0)),
+               ApiError);
+  const Result kept = solver.Solve();  // still the diagonal (0, 3)
+  ASSERT_EQ(kept.status, Status::kOptimal);
+  EXPECT_NEAR(kept.x(0), 1.0, 1e-7);
+  Problem linear = pr;
+  linear.quadratic.resize(0);
+  Solver without(linear);
+  EXPECT_THROW(without.UpdateData(pr.c, pr.A, pr.b, pr.G, pr.h, Eigen::Vector2d::Ones()), ApiError);
+}
+
 TEST(SocpQuadratic, ValidateRejectsABadDiagonal) {
   Problem pr;
   pr.c = Eigen::Vector2d(1.0, 1.0);
