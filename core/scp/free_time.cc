@@ -67,9 +67,9 @@ double HeatLoadSeedUnits(const models::EntryModel& model, const FreeIterate& z) 
   return q;
 }
 
-// The subproblem about `ref`: variables are the node variables, then T, the
-// epigraph t_u of ||u||_2 and the proximal epigraphs p_i (one per node and
-// one for T).
+// The subproblem about `ref`: variables are the node variables, then T and
+// the epigraph t_u of ||u||_2; the proximal term is the problem's quadratic
+// diagonal (seven squared terms per node and one for T).
 struct Subproblem {
   socp::Problem problem;
   std::optional<NodeVariables> nodes;
@@ -112,7 +112,6 @@ Subproblem Build(const Context& c, const FreeIterate& ref, const Vector7& delta,
   const NodeVariables& v = *sp.nodes;
   sp.duration = b.AddVariables(1);
   const int rate_norm = b.AddVariables(1);
-  const int proximal = b.AddVariables(nodes + 1);
   auto var = [](int index, double coefficient) {
     return socp::AffineExpression::Variable(index, coefficient);
   };
@@ -172,14 +171,11 @@ Subproblem Build(const Context& c, const FreeIterate& ref, const Vector7& delta,
       le({{v.bank_rate(i + 1), -1.0}, {v.bank_rate(i), 1.0}, {sp.duration, -accel / c.n}}, 0.0);
     }
   }
-  // Proximal term: ||(x_i - x_i^k) ./ delta||^2 <= p_i and ((T - T^k) / trust)^2 <= p_T.
-  detail::AddSquaredDistanceCones(b, v, ref.x, delta, proximal, nodes);
-  {
-    const double w = 2.0 / c.t_trust;
-    b.AddSecondOrderCone({entry(1.0, {{proximal + nodes, 1.0}}),
-                          entry(-1.0, {{proximal + nodes, 1.0}}),
-                          entry(-w * ref.duration, {{sp.duration, w}})});
-  }
+  // Proximal term: w_p (sum_i ||(x_i - x_i^k) ./ delta||^2 + ((T - T^k) / trust)^2).
+  detail::AddSquaredDistanceTerms(b, v, ref.x, delta, proximal_weight, nodes);
+  b.AddSquaredTerm(
+      var(sp.duration, 1.0 / c.t_trust) - socp::AffineExpression(ref.duration / c.t_trust),
+      proximal_weight);
   {
     std::vector<socp::AffineExpression> cone{entry(0.0, {{rate_norm, 1.0}})};
     for (int i = 0; i < nodes; ++i) cone.push_back(entry(0.0, {{v.bank_rate(i), 1.0}}));
@@ -187,7 +183,6 @@ Subproblem Build(const Context& c, const FreeIterate& ref, const Vector7& delta,
   }
   socp::AffineExpression objective;
   objective.Add(rate_norm, c.settings.control_regularization);
-  for (int i = 0; i <= nodes; ++i) objective.Add(proximal + i, proximal_weight);
   objective.Add(sp.duration, c.free_time.time_weight * c.s.time_s());
   switch (c.settings.objective) {
     case Objective::kMinFinalSpeed:

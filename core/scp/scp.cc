@@ -112,9 +112,9 @@ class Transcription {
   //
   // Variables, in this order: the node variables (NodeVariables), the
   // algorithm's extras (line search: s_i and t_s; trust region: nu_i, eta_i
-  // and t_eta), t_u (the epigraph of ||u||_2), the proximal epigraphs p_i
-  // (basic algorithm with a proximal weight) and, in elastic mode, e_t (5
-  // terminal elastics) and the path elastics.
+  // and t_eta), t_u (the epigraph of ||u||_2) and, in elastic mode, e_t (5
+  // terminal elastics) and the path elastics. The proximal term (basic
+  // algorithm with a proximal weight) is the problem's quadratic diagonal.
   socp::Problem Build(const Iterate& ref, const Vector7& delta) {
     socp::ProblemBuilder b;
     vars_.emplace(b, nodes_);
@@ -131,7 +131,6 @@ class Transcription {
       eta_norm_ = b.AddVariables(1);
     }
     rate_norm_ = b.AddVariables(1);
-    if (proximal_) proximal_first_ = b.AddVariables(nodes_);
     if (elastic_) {
       terminal_elastic_ = b.AddVariables(5);
       path_elastic_ = b.AddVariables(nodes_);
@@ -226,9 +225,8 @@ class Transcription {
       for (int i = 0; i < nodes_; ++i) cone.push_back(entry(0.0, {{eta_ + i, 1.0}}));
       b.AddSecondOrderCone(cone);
     }
-    if (proximal_) {
-      // ||(x_i - x_i^k) ./ delta||^2 <= p_i.
-      detail::AddSquaredDistanceCones(b, v, ref.x, delta, proximal_first_, nodes_);
+    if (proximal_) {  // w_p ||(x_i - x_i^k) ./ delta||^2
+      detail::AddSquaredDistanceTerms(b, v, ref.x, delta, proximal_weight_, nodes_);
     }
     {
       // ||u||_2 <= t_u (always present so the sparsity pattern is fixed).
@@ -240,9 +238,6 @@ class Transcription {
     // vector sizes fixed).
     socp::AffineExpression objective;
     objective.Add(rate_norm_, settings_.control_regularization);
-    if (proximal_) {
-      for (int i = 0; i < nodes_; ++i) objective.Add(proximal_first_ + i, proximal_weight_);
-    }
     switch (settings_.objective) {
       case Objective::kMinFinalSpeed:
         objective.Add(v.state(n_, models::kV), 1.0);
@@ -461,7 +456,7 @@ class Transcription {
   std::optional<NodeVariables> vars_;
   std::optional<VirtualControls> virtual_;
   int slack_ = -1, slack_norm_ = -1, eta_ = -1, eta_norm_ = -1, rate_norm_ = -1;
-  int proximal_first_ = -1, terminal_elastic_ = -1, path_elastic_ = -1;
+  int terminal_elastic_ = -1, path_elastic_ = -1;
   Vector7 reach_;
   Vector7 tolerance_;  // the convergence tolerance, dimensionless
   bool elastic_ = false;
@@ -982,7 +977,7 @@ struct ScpOptimizer::State {
       if (!solver) {
         solver = std::make_unique<socp::Solver>(prob, settings.solver);
       } else {
-        solver->UpdateData(prob.c, prob.A, prob.b, prob.G, prob.h);
+        solver->UpdateData(prob.c, prob.A, prob.b, prob.G, prob.h, prob.quadratic);
         solver->UpdateObjectiveConstant(prob.objective_constant);
       }
       sol = solver->Solve();

@@ -142,8 +142,7 @@ inline bool NextInfeasibilityRetry(double& widening, double& reach_scale) {
 // Adds, for every node i < nodes, the cone
 //   ||(p_i - 1, 2 (x_i - x_i^k) ./ scale)|| <= p_i + 1,
 // that is ||(x_i - x_i^k) ./ scale||^2 <= p_i, with x_i^k = reference[i] and
-// p_i the variable first + i (the proximal term of the basic algorithm with
-// scale its trust region; the line search's step with scale 1).
+// p_i the variable first + i (the line search's step s_i, scale 1).
 inline void AddSquaredDistanceCones(socp::ProblemBuilder& b, const NodeVariables& v,
                                     const std::vector<models::Vector7>& reference,
                                     const models::Vector7& scale, int first, int nodes) {
@@ -159,6 +158,25 @@ inline void AddSquaredDistanceCones(socp::ProblemBuilder& b, const NodeVariables
     for (int j = 0; j < 7; ++j)
       cone.push_back(entry(-2.0 * xk[j] / scale[j], v.state(i, j), 2.0 / scale[j]));
     b.AddSecondOrderCone(cone);
+  }
+}
+
+// Adds, for every node i < nodes, weight * ||(x_i - x_i^k) ./ scale||^2 to
+// the objective as seven squared terms (ProblemBuilder::AddSquaredTerm: the
+// solver's quadratic diagonal, no cone and no epigraph variable), with
+// x_i^k = reference[i]: the proximal term of the basic algorithm, scale its
+// trust region. The terms are added whatever the weight, zero included, so
+// that the problem's quadratic diagonal has the same size every iteration.
+inline void AddSquaredDistanceTerms(socp::ProblemBuilder& b, const NodeVariables& v,
+                                    const std::vector<models::Vector7>& reference,
+                                    const models::Vector7& scale, double weight, int nodes) {
+  for (int i = 0; i < nodes; ++i) {
+    const models::Vector7& xk = reference[static_cast<std::size_t>(i)];
+    for (int j = 0; j < 7; ++j) {
+      socp::AffineExpression e(-xk[j] / scale[j]);
+      e.Add(v.state(i, j), 1.0 / scale[j]);
+      b.AddSquaredTerm(e, weight);
+    }
   }
 }
 
