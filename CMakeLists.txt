@@ -41,7 +41,8 @@ corridor_add_library(corridor_solver core/solver
   PUBLIC_DEPS corridor_common PRIVATE_DEPS Corridor::SuiteSparse)
 corridor_add_library(corridor_h5 core/h5 PUBLIC_DEPS corridor_common PRIVATE_DEPS Corridor::HDF5)
 corridor_add_library(corridor_io core/io PUBLIC_DEPS corridor_plant corridor_h5)
-corridor_add_library(corridor_scp core/scp PUBLIC_DEPS corridor_mission corridor_solver)
+corridor_add_library(corridor_scp core/scp PUBLIC_DEPS corridor_mission corridor_solver
+  PRIVATE_DEPS TBB::tbb)
 # The plug-in interface headers (include/corridor), installed with the
 # package as Corridor::guidance_plugin (docs/plugins.md).
 add_library(corridor_guidance_plugin INTERFACE)

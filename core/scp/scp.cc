@@ -1,6 +1,7 @@
 #include "core/scp/scp.h"
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -771,13 +772,14 @@ ScpProblem ProblemFromMission(const mission::Mission& m, const models::Scaling& 
 }
 
 NodeTrajectory FlyOnGrid(const models::EntryModel& model, const ScpProblem& problem, int intervals,
-                         const plant::BankCommand& command, plant::FlightSummary* summary) {
+                         const plant::BankCommand& command, plant::FlightSummary* summary,
+                         double tolerance) {
   const models::Scaling& s = model.scaling();
   plant::PlantOptions options;
   options.altitude_floor_m = -1e9;  // the guess may dip arbitrarily: never stop early
   options.output_step_s = (problem.final_time_s - problem.initial_time_s) / intervals;
-  options.relative_tolerance = 1e-8;
-  options.absolute_tolerance = 1e-8;
+  options.relative_tolerance = tolerance;
+  options.absolute_tolerance = tolerance;
   options.bank_rate_limit_deg_s = problem.limits.bank_rate_max_deg_s;
   const plant::FlightState start =
       plant::FlightState::FromScaled(problem.initial_state, problem.initial_time_s, s);
@@ -803,15 +805,22 @@ NodeTrajectory FlyOnGrid(const models::EntryModel& model, const ScpProblem& prob
 
 namespace {
 
+// CVODE's tolerance for the flights of the ramp grid (InitialGuess), which
+// only rank the ramps: the best is flown again at kGuessFlightTolerance. On
+// the benchmark mission and the mission sweep the ranking is that of
+// kGuessFlightTolerance (docs/performance.md, part 5).
+constexpr double kRampScreeningTolerance = 1e-6;
+
 // The nominal flight under the bank command that runs linearly from
 // `start_bank_deg` at t0 to `end_bank_deg` at tf (reached through the
 // rate-limited actuator from the entry bank), on the grid.
 NodeTrajectory PropagateGuess(const models::EntryModel& model, const ScpProblem& problem,
                               int intervals, double start_bank_deg, double end_bank_deg,
-                              plant::FlightSummary* summary) {
+                              plant::FlightSummary* summary,
+                              double tolerance = kGuessFlightTolerance) {
   const plant::BankCommand command({problem.initial_time_s, problem.final_time_s},
                                    {start_bank_deg, end_bank_deg});
-  return FlyOnGrid(model, problem, intervals, command, summary);
+  return FlyOnGrid(model, problem, intervals, command, summary, tolerance);
 }
 
 // The cosine between the full step z - ref and the previous one, both in
@@ -881,31 +890,42 @@ NodeTrajectory InitialGuess(const models::EntryModel& model, const ScpProblem& p
       problem.target.latitude_deg * kDegToRad, problem.target.flight_path_deg * kDegToRad,
       problem.target.heading_deg * kDegToRad};
   const double limit = std::min(60.0, problem.limits.bank_max_deg);
-  NodeTrajectory best;
+  std::vector<double> ramp;  // start and end banks, 10 deg apart
+  for (double bank = -limit; bank <= limit + 1e-9; bank += 10.0) ramp.push_back(bank);
+  // Every (start, end) pair is flown at the screening tolerance, in parallel
+  // (independent flights, each into its own slot); the best is then chosen in
+  // the pairs' order, so the result does not depend on the schedule, and
+  // flown again at the guess's tolerance.
+  const std::size_t pairs = ramp.size() * ramp.size();
+  std::vector<double> scores(pairs);
+  tbb::parallel_for(std::size_t{0}, pairs, [&](std::size_t k) {
+    plant::FlightSummary flown;
+    const NodeTrajectory guess =
+        PropagateGuess(model, problem, settings.intervals, ramp[k / ramp.size()],
+                       ramp[k % ramp.size()], &flown, kRampScreeningTolerance);
+    const Vector7& xf = guess.x.back();
+    double score = 0.0;
+    for (int t = 0; t < 5; ++t) {
+      score = std::max(score,
+                       std::abs(xf[kTerminalStates[t]] - target[t]) / radius[kTerminalStates[t]]);
+    }
+    const double excess =
+        std::max({0.0, flown.heat_rate_W_m2.value / problem.limits.heat_rate_W_m2 - 1.0,
+                  flown.dynamic_pressure_Pa.value / problem.limits.dynamic_pressure_Pa - 1.0,
+                  flown.normal_load_g.value / problem.limits.normal_load_g - 1.0});
+    scores[k] = score + 100.0 * excess;
+  });
+  std::size_t best = pairs;  // none yet (no finite score: an empty guess, as before)
   double best_score = std::numeric_limits<double>::infinity();
-  for (double start_bank = -limit; start_bank <= limit + 1e-9; start_bank += 10.0) {
-    for (double end_bank = -limit; end_bank <= limit + 1e-9; end_bank += 10.0) {
-      plant::FlightSummary flown;
-      NodeTrajectory guess =
-          PropagateGuess(model, problem, settings.intervals, start_bank, end_bank, &flown);
-      const Vector7& xf = guess.x.back();
-      double score = 0.0;
-      for (int t = 0; t < 5; ++t) {
-        score = std::max(score,
-                         std::abs(xf[kTerminalStates[t]] - target[t]) / radius[kTerminalStates[t]]);
-      }
-      const double excess =
-          std::max({0.0, flown.heat_rate_W_m2.value / problem.limits.heat_rate_W_m2 - 1.0,
-                    flown.dynamic_pressure_Pa.value / problem.limits.dynamic_pressure_Pa - 1.0,
-                    flown.normal_load_g.value / problem.limits.normal_load_g - 1.0});
-      score += 100.0 * excess;
-      if (score < best_score - 1e-12) {
-        best_score = score;
-        best = std::move(guess);
-      }
+  for (std::size_t k = 0; k < pairs; ++k) {
+    if (scores[k] < best_score - 1e-12) {
+      best_score = scores[k];
+      best = k;
     }
   }
-  return best;
+  if (best == pairs) return NodeTrajectory{};
+  return PropagateGuess(model, problem, settings.intervals, ramp[best / ramp.size()],
+                        ramp[best % ramp.size()], nullptr);
 }
 
 // The state of one SCP run (ScpOptimizer), and the named steps of an

@@ -390,10 +390,11 @@ bool UsableSolution(const socp::Result& result);
 // samples the flight on `intervals` equal steps, bank rates included; the
 // first node is the initial state exactly. A flight that fails early holds
 // its last state on the remaining nodes. `summary`, when given, receives the
-// flight's summary.
+// flight's summary. `tolerance` is CVODE's relative and absolute tolerance.
+inline constexpr double kGuessFlightTolerance = 1e-8;
 NodeTrajectory FlyOnGrid(const models::EntryModel& model, const ScpProblem& problem, int intervals,
-                         const plant::BankCommand& command,
-                         plant::FlightSummary* summary = nullptr);
+                         const plant::BankCommand& command, plant::FlightSummary* summary = nullptr,
+                         double tolerance = kGuessFlightTolerance);
 
 // The initial guess of every algorithm: the nominal flight from the initial
 // state (FlyOnGrid) under the bank command that ScpSettings chooses: the

@@ -1,6 +1,8 @@
 #include "core/scp/transcription.h"
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <cmath>
 
@@ -108,14 +110,21 @@ std::vector<IntervalDynamics> Discretize(const models::EntryModel& model,
   const std::size_t intervals = x.size() - 1;
   std::vector<IntervalDynamics> d(intervals);
   if (options.kind == Discretization::kExact) {
+    // The intervals are independent (each from its own node), so they are
+    // propagated in parallel, kExactIntervalsPerTask to a task; each writes
+    // only its own d[i], so the result does not depend on the schedule.
     const int substeps = ExactSubsteps(model.scaling().TimeToSi(dt));
-    for (std::size_t i = 0; i < intervals; ++i) {
-      const IntervalPropagation p = PropagateInterval(model, x[i], u[i], dt, substeps, true);
-      d[i].from = p.state_sensitivity;
-      d[i].rate_from = p.rate_sensitivity;
-      d[i].duration = p.duration_sensitivity;
-      d[i].affine = p.end - p.state_sensitivity * x[i] - p.rate_sensitivity * u[i];
-    }
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, intervals, kExactIntervalsPerTask),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t i = range.begin(); i != range.end(); ++i) {
+            const IntervalPropagation p = PropagateInterval(model, x[i], u[i], dt, substeps, true);
+            d[i].from = p.state_sensitivity;
+            d[i].rate_from = p.rate_sensitivity;
+            d[i].duration = p.duration_sensitivity;
+            d[i].affine = p.end - p.state_sensitivity * x[i] - p.rate_sensitivity * u[i];
+          }
+        });
     return d;
   }
   // Trapezoid: J_i and the affine part f(x^k) - J x^k (+ the rotation terms

@@ -39,6 +39,7 @@
 // step-size control to differentiate through, no allocation); docs/scp.md
 // measures its agreement with the CVODE plant.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,11 @@ Discretization ParseDiscretization(const std::string& name, const std::string& s
 
 // The largest RK4 substep of the exact discretization, in seconds.
 inline constexpr double kExactSubstepMaxS = 1.0;
+
+// Discretize() propagates the exact intervals in parallel (oneTBB, in the
+// caller's task arena), at least this many to a task, so that the short
+// horizons of the last online cycles stay on one thread.
+inline constexpr std::size_t kExactIntervalsPerTask = 16;
 
 // The number of equal RK4 substeps for an interval of `interval_s` seconds.
 int ExactSubsteps(double interval_s);
