@@ -807,8 +807,9 @@ namespace {
 
 // CVODE's tolerance for the flights of the ramp grid (InitialGuess), which
 // only rank the ramps: the best is flown again at kGuessFlightTolerance. On
-// the benchmark mission and the mission sweep the ranking is that of
-// kGuessFlightTolerance (docs/performance.md, part 5).
+// the nine objective x algorithm runs of the benchmark mission and 26 runs
+// of the mission sweep the choice, and so every result, is the same as with
+// kGuessFlightTolerance throughout (docs/performance.md, part 5).
 constexpr double kRampScreeningTolerance = 1e-6;
 
 // The nominal flight under the bank command that runs linearly from
