@@ -595,14 +595,24 @@ TEST(SocpQuadratic, TheQuadraticTermBoundsAnUnboundedLp) {
   EXPECT_NEAR(r.objective, -0.5, 1e-8);
 }
 
-TEST(SocpQuadratic, UpdateDataKeepsTheQuadraticTerm) {
+namespace {
+
+// min (1/2)(2 x1^2 + x2^2) + c'x on x1 + x2 = 1, no cones.
+Problem TwoVariableQp(const Eigen::Vector2d& c) {
   Problem pr;
-  pr.c = Eigen::Vector2d(1.0, -1.0);
+  pr.c = c;
   pr.quadratic = Eigen::Vector2d(2.0, 1.0);
   pr.A = Dense(Eigen::MatrixXd::Ones(1, 2));
   pr.b = Eigen::VectorXd::Ones(1);
   pr.G.resize(0, 2);
   pr.h.resize(0);
+  return pr;
+}
+
+}  // namespace
+
+TEST(SocpQuadratic, UpdateDataKeepsTheQuadraticTerm) {
+  const Problem pr = TwoVariableQp(Eigen::Vector2d(1.0, -1.0));
   Solver solver(pr);
   ASSERT_EQ(solver.Solve().status, Status::kOptimal);
   // New c = 0: x = argmin x1^2 + x2^2 / 2 on x1 + x2 = 1, i.e. (1/3, 2/3).
@@ -619,13 +629,7 @@ TEST(SocpQuadratic, UpdateDataKeepsTheQuadraticTerm) {
 // the closed form. A diagonal of the wrong size, or one given to a solver
 // built without a quadratic term, is an ApiError that keeps the data.
 TEST(SocpQuadratic, UpdateDataReplacesTheQuadraticTerm) {
-  Problem pr;
-  pr.c = Eigen::Vector2d::Zero();
-  pr.quadratic = Eigen::Vector2d(2.0, 1.0);
-  pr.A = Dense(Eigen::MatrixXd::Ones(1, 2));
-  pr.b = Eigen::VectorXd::Ones(1);
-  pr.G.resize(0, 2);
-  pr.h.resize(0);
+  const Problem pr = TwoVariableQp(Eigen::Vector2d::Zero());
   Solver solver(pr);
   for (const Eigen::Vector2d& q : {Eigen::Vector2d(1.0, 4.0), Eigen::Vector2d(0.0, 3.0)}) {
     solver.UpdateData(pr.c, pr.A, pr.b, pr.G, pr.h, q);
