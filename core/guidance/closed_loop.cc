@@ -61,6 +61,7 @@ void ApplySeedMethod(ClosedLoopSettings& s) {
   s.tracking.path_margin = {0.0, 0.0, 0.0};
   s.tracking.keep_reference_bank_sign = false;
   s.reference_elastic_weight = 0.0;
+  s.reference_infeasibility_retries = false;
   s.recovery_iterations = 0;
   s.linearize_about_plan = false;
 }
@@ -75,6 +76,7 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
                                    "bank_deg",
                                    "linearize_about_plan",
                                    "keep_reference_bank_sign",
+                                   "reference_infeasibility_retries",
                                    "path_margin",
                                    "online_start"};
   for (const ClosedLoopIntegerSetting& d : kIntegerSettings) keys.emplace_back(d.key);
@@ -106,6 +108,8 @@ ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::Sc
     ReadSetting(node, d, s.tracking);
   s.tracking.export_directory = node.GetString("export_directory", "");
   s.linearize_about_plan = node.GetBool("linearize_about_plan", s.linearize_about_plan);
+  s.reference_infeasibility_retries =
+      node.GetBool("reference_infeasibility_retries", s.reference_infeasibility_retries);
   if (node.Has("online_start")) {
     s.online_start = node.GetEnum("online_start", {"optimum", "initial-guess"}) == "optimum"
                          ? ClosedLoopSettings::OnlineStart::kOptimum
@@ -238,6 +242,7 @@ CycleOutput ClosedLoopTrial::Cycle(const CycleInput& in) {
   scp::ScpSettings rs = settings_.reference;
   rs.intervals = intervals;
   rs.initial_guess_bank_deg.reset();
+  rs.infeasibility_retries = settings_.reference_infeasibility_retries;
   if (settings_.reference_proximal_weight) {
     rs.proximal_weight = *settings_.reference_proximal_weight;
   }

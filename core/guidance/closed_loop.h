@@ -57,6 +57,16 @@ struct ClosedLoopSettings {
   // the nearest reference the nominal model can fly instead of falling back
   // to the previous one. 0 disables the retry (the cycle then falls back).
   double reference_elastic_weight = 1.0;
+  // Online guidance: whether an infeasible per-cycle reference SOCP is first
+  // retried with the trust region widened and the terminal reach halved (the
+  // offline optimizer's scp::ScpSettings::infeasibility_retries, up to eight
+  // more solves) before the elastic retry. Off by default: on the shipped
+  // online campaign the retries cost 47 % of the reference IPM iterations,
+  // and without them all three limits held in 108 trials of 200 instead of
+  // 102, the targets reached within 10 km in 147 instead of 151 (McNemar
+  // p = 0.031 and 0.29; docs/ablation.md). The offline optimizer keeps its
+  // own setting.
+  bool reference_infeasibility_retries = false;
   // Online guidance: when a cycle's tracking QCQP fails (typically infeasible
   // within the state-error tolerance because the single-iteration reference
   // has drifted away from what the nominal model can fly, which happens when
@@ -93,7 +103,8 @@ struct ClosedLoopSettings {
 // The guidance as printed (Algorithms 6.1-6.3): the printed tracking law and
 // weights (ApplyTrackingLaw(kPrinted)), online_start kInitialGuess,
 // reference_proximal_weight 0, no path margins, no bank-sign constraint, no
-// elastic retry (reference_elastic_weight 0), no re-plan after a failed
+// elastic retry (reference_elastic_weight 0) and no widening retries of the
+// reference (reference_infeasibility_retries false), no re-plan after a failed
 // tracking solve (recovery_iterations 0), offline linearization about the
 // reference (linearize_about_plan false); method becomes kSeed. The
 // optimizer's settings (`reference`) are not touched: `optimizer.method`

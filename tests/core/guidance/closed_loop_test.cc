@@ -194,7 +194,7 @@ TEST_F(ClosedLoop, OnlineTrackingReachesTargetUnderCase1And2) {
     int elastic_cycles, tracking_iterations;
   };
   for (const Case& c :
-       {Case{"case1", 0.91e3, 500.0, 0, 546}, Case{"case2", 1.72e3, 1600.0, 4, 667}}) {
+       {Case{"case1", 0.91e3, 500.0, 2, 546}, Case{"case2", 1.72e3, 1600.0, 4, 667}}) {
     const char* name = c.name;
     const TrialSetup setup = Setup(name);
     const TrialOutcome o = FlyClosed(true, setup);
@@ -225,10 +225,12 @@ TEST_F(ClosedLoop, OnlineTrackingReachesTargetUnderCase1And2) {
     EXPECT_LE(inaccurate, 1) << name;
     EXPECT_LE(elastic, c.elastic_cycles) << name;
     EXPECT_LE(iterations, c.tracking_iterations) << name;
-    // Under case 2 the last cycle's exact reference is infeasible from the
+    // Under both cases the last cycle's exact reference is infeasible from the
     // dispersed state (80 s cannot remove the remaining terminal error); the
-    // elastic retry gives it a reference instead of a fallback. Under case 1
-    // the exact reference of every cycle is feasible.
+    // elastic retry gives it a reference instead of a fallback. Measured
+    // without the widening retries (reference_infeasibility_retries off):
+    // case 1 cycles 18 and 19 elastic (with them every exact reference was
+    // feasible), case 2 cycles 0, 2, 3 and 19.
     ASSERT_EQ(o.cycles.size(), 20u);
     EXPECT_EQ(o.cycles.back().reference_status == "elastic_optimal", c.elastic_cycles > 0) << name;
     EXPECT_FALSE(o.cycles.back().fallback) << name;
@@ -274,11 +276,15 @@ TEST_F(ClosedLoop, OnlineGuidanceReachesTargetWithNavigationErrors) {
 
 // Trial 122 of the shipped Table 6.1 online campaign (seed 20261212):
 // CL -2.6 %, CD +3.9 %, density +1.4 %. Its target lies 130 km beyond what
-// full lift up reaches. From cycle 12 on, the tracking QCQP is infeasible
-// about the single-iteration references, which no longer describe a flyable
-// trajectory; without the re-plan guidance flew its last good command and
-// dived to 7.5 km with q 63 % over its limit. The re-plan must bring it to the
-// interface altitude and attitude with the limits held, short of the target.
+// full lift up reaches. With the per-cycle reference's widening retries on
+// (reference_infeasibility_retries, as before they were switched off by
+// default), the tracking QCQP becomes infeasible about the single-iteration
+// references, which no longer describe a flyable trajectory; without the
+// re-plan guidance flew its last good command and dived to 7.5 km with q 63 %
+// over its limit. The re-plan must bring it to the interface altitude and
+// attitude with the limits held, short of the target. (With the default
+// settings no tracking QCQP of this trial fails: it ends at 23.3 km with q
+// held by 34 %, measured on the campaign.)
 TEST_F(ClosedLoop, OnlineGuidanceReplansWhenTheTargetIsOutOfReach) {
   const ConfigNode campaign = ConfigNode::LoadFile(kOnlineCampaign);
   const dispersions::TrialInputs in =
@@ -286,7 +292,10 @@ TEST_F(ClosedLoop, OnlineGuidanceReplansWhenTheTargetIsOutOfReach) {
           .Sample(static_cast<std::uint64_t>(campaign.GetInt("seed")), 122,
                   static_cast<std::uint64_t>(campaign.GetInt("trials")));
   const TrialSetup setup = Setup(in);
-  const TrialOutcome o = FlyClosed(true, setup);
+  ClosedLoopSettings with_retries = *settings_;
+  with_retries.reference_infeasibility_retries = true;
+  const TrialOutcome o =
+      ClosedLoopGuidance(*mission_, model_, with_retries, true, *reference_).Fly(setup);
   ASSERT_EQ(o.status, TrialStatus::kOk) << o.failure_reason;
   EXPECT_LT(o.lift_up.range_margin_m, -100e3);  // out of reach: the premise
   bool replanned = false;
@@ -390,9 +399,11 @@ TEST(ClosedLoopSettingsParsing, PathMarginBankSignElasticReferenceAndRecovery) {
   EXPECT_TRUE(d.tracking.keep_reference_bank_sign);
   EXPECT_DOUBLE_EQ(d.reference_elastic_weight, 1.0);
   EXPECT_EQ(d.recovery_iterations, 10);
+  EXPECT_FALSE(d.reference_infeasibility_retries);
   const ConfigNode ok = ConfigNode::LoadString(
       "guidance:\n  path_margin: {dynamic_pressure: 0.1}\n  keep_reference_bank_sign: false\n"
-      "  reference_elastic_weight: 0\n  recovery_iterations: 0\n",
+      "  reference_elastic_weight: 0\n  recovery_iterations: 0\n"
+      "  reference_infeasibility_retries: true\n",
       "g.yaml");
   const ClosedLoopSettings s = ParseClosedLoopSettings(ok.Child("guidance"), base);
   EXPECT_DOUBLE_EQ(s.tracking.path_margin.dynamic_pressure, 0.1);
@@ -400,8 +411,10 @@ TEST(ClosedLoopSettingsParsing, PathMarginBankSignElasticReferenceAndRecovery) {
   EXPECT_FALSE(s.tracking.keep_reference_bank_sign);
   EXPECT_DOUBLE_EQ(s.reference_elastic_weight, 0.0);
   EXPECT_EQ(s.recovery_iterations, 0);
+  EXPECT_TRUE(s.reference_infeasibility_retries);
   for (const char* text :
        {"guidance:\n  path_margin: {heat_rate: 0.6}\n", "guidance:\n  path_margin: 0.05\n",
+        "guidance:\n  reference_infeasibility_retries: 2\n",
         "guidance:\n  path_margin: {heat: 0.05}\n", "guidance:\n  keep_reference_bank_sign: 3\n",
         "guidance:\n  reference_elastic_weight: -1\n", "guidance:\n  recovery_iterations: 101\n",
         "guidance:\n  recovery_iterations: 2.5\n", "guidance:\n  bank_error_max_deg: 200\n"}) {
@@ -489,6 +502,7 @@ TEST(ClosedLoopSettingsParsing, SeedMethodSetsThePrintedGuidance) {
   EXPECT_FALSE(s.tracking.keep_reference_bank_sign);
   EXPECT_EQ(s.reference_elastic_weight, 0.0);
   EXPECT_EQ(s.recovery_iterations, 0);
+  EXPECT_FALSE(s.reference_infeasibility_retries);
   EXPECT_FALSE(s.linearize_about_plan);
   // What seed mode keeps: Corridor's bank-error bound (per mode), tolerance,
   // path slack and the optimizer's settings.
