@@ -31,6 +31,17 @@ bool AllFinite(const SparseMatrix& M) {
   return true;
 }
 
+// Throws ApiError, the message starting with `where`, unless every entry of
+// the quadratic diagonal is finite and >= 0.
+void CheckQuadraticEntries(const Eigen::VectorXd& quadratic, const char* where) {
+  for (Eigen::Index j = 0; j < quadratic.size(); ++j) {
+    if (!(quadratic(j) >= 0.0) || !std::isfinite(quadratic(j))) {
+      throw ApiError(fmt::format("{}: quadratic[{}] = {} must be a finite number >= 0", where, j,
+                                 quadratic(j)));
+    }
+  }
+}
+
 // max_i |v_i * scale_i| (multiply) or max_i |v_i / scale_i| (divide).
 double ScaledInfNorm(const Eigen::VectorXd& v, const Eigen::VectorXd& scale, bool divide) {
   double norm = 0.0;
@@ -97,12 +108,7 @@ void Problem::Validate() const {
     throw ApiError(fmt::format("Problem: quadratic has {} entries but c has {} (0 or n expected)",
                                quadratic.size(), n));
   }
-  for (Eigen::Index j = 0; j < quadratic.size(); ++j) {
-    if (!(quadratic(j) >= 0.0) || !std::isfinite(quadratic(j))) {
-      throw ApiError(
-          fmt::format("Problem: quadratic[{}] = {} must be a finite number >= 0", j, quadratic(j)));
-    }
-  }
+  CheckQuadraticEntries(quadratic, "Problem");
   if (!AllFinite(c)) throw ApiError("Problem: c has a non-finite entry");
   if (!AllFinite(b)) throw ApiError("Problem: b has a non-finite entry");
   if (!AllFinite(h)) throw ApiError("Problem: h has a non-finite entry");
@@ -789,12 +795,7 @@ void Solver::UpdateData(const Eigen::VectorXd& c, const SparseMatrix& A, const E
         "{} a quadratic term)",
         quadratic.size(), expected_quadratic, im.quadratic ? "had" : "had no"));
   }
-  for (Eigen::Index j = 0; j < quadratic.size(); ++j) {
-    if (!(quadratic(j) >= 0.0) || !std::isfinite(quadratic(j))) {
-      throw ApiError(fmt::format(
-          "Solver::UpdateData: quadratic[{}] = {} must be a finite number >= 0", j, quadratic(j)));
-    }
-  }
+  CheckQuadraticEntries(quadratic, "Solver::UpdateData");
   if (c.size() != im.n || b.size() != im.p || h.size() != im.m) {
     throw ApiError(fmt::format(
         "Solver::UpdateData: sizes c {}, b {}, h {} differ from the problem's {}, {}, {}", c.size(),

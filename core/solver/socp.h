@@ -74,9 +74,10 @@ struct Settings {
   // test). Without the constant alone, squared terms about a large offset (a
   // proximal term about a reference) make both objectives large and the
   // test loose although the objective as posed is small; with it alone, a
-  // large constant would do the same (HS21). An infeasibility certificate is accepted only
-  // when the embedding points to infeasibility (kappa > tau) and its residual
-  // in the caller's data is below infeasibility_tolerance: for a primal
+  // large constant would do the same (HS21). An infeasibility certificate
+  // is accepted only when the embedding points to infeasibility (kappa >
+  // tau) and its residual in the caller's data is below
+  // infeasibility_tolerance: for a primal
   // certificate normalized to b'y + h'z = -1, ||A'y + G'z||_inf; for a dual
   // one normalized to c'x = -1, max(||Ax||_inf, ||Gx + s||_inf). It is
   // checked again in the caller's data, after unscaling, before it is
