@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -76,6 +77,97 @@ TEST(QuasiDefiniteLdl, SolvesRandomQuasiDefiniteSystems) {
     std::sort(perm.begin(), perm.end());
     for (int i = 0; i < n1 + n2; ++i) EXPECT_EQ(perm[static_cast<std::size_t>(i)], i);
   }
+}
+
+// Analyzes and factors M with expected signs (+ for the first n1 rows).
+void AnalyzeAndFactor(const Eigen::MatrixXd& M, int n1, QuasiDefiniteLdl& ldl,
+                      const std::vector<int>& sets = {}) {
+  std::vector<int> start, rows;
+  std::vector<double> values;
+  ToUpperCsc(M, start, rows, values);
+  ldl.Analyze(static_cast<int>(M.rows()), start, rows, sets);
+  for (std::size_t p = 0; p < values.size(); ++p) {
+    ldl.values()[ldl.value_index(static_cast<int>(p))] = values[p];
+  }
+  std::vector<signed char> sign(static_cast<std::size_t>(M.rows()), -1);
+  for (int i = 0; i < n1; ++i) sign[static_cast<std::size_t>(i)] = 1;
+  ASSERT_EQ(ldl.Factor(sign, 1e-13, 1e-7), 0);
+}
+
+TEST(QuasiDefiniteLdl, SolvePairIsBitIdenticalToTwoSolves) {
+  const int n1 = 30, n2 = 20;
+  const Eigen::MatrixXd M = RandomQuasiDefinite(n1, n2, 11);
+  QuasiDefiniteLdl ldl;
+  AnalyzeAndFactor(M, n1, ldl);
+  const Eigen::VectorXd b1 = Eigen::VectorXd::Random(n1 + n2);
+  const Eigen::VectorXd b2 = Eigen::VectorXd::Random(n1 + n2);
+  Eigen::VectorXd x1 = b1, x2 = b2, y1 = b1, y2 = b2;
+  ldl.Solve(x1);
+  ldl.Solve(x2);
+  ldl.SolvePair(y1, y2);
+  for (int i = 0; i < n1 + n2; ++i) {
+    EXPECT_EQ(x1(i), y1(i)) << i;  // exact: the same operations in the same order
+    EXPECT_EQ(x2(i), y2(i)) << i;
+  }
+  EXPECT_LT((M * y2 - b2).norm(), 1e-11 * b2.norm());
+}
+
+TEST(QuasiDefiniteLdl, ReusesTheAnalysisOfAPatternSeenBefore) {
+  const int n1 = 14, n2 = 10;
+  const Eigen::MatrixXd M = RandomQuasiDefinite(n1, n2, 21);
+  QuasiDefiniteLdl first, second, other_sets;
+  AnalyzeAndFactor(M, n1, first);
+  const std::uint64_t hits = QuasiDefiniteLdl::thread_cache_hits();
+  // The same pattern with other values: the analysis is shared and the
+  // factorization is that of the new values.
+  const Eigen::MatrixXd M2 = 2.0 * M;
+  AnalyzeAndFactor(M2, n1, second);
+  EXPECT_EQ(QuasiDefiniteLdl::thread_cache_hits(), hits + 1);
+  EXPECT_EQ(first.symbolic(), second.symbolic());
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(n1 + n2);
+  Eigen::VectorXd x1 = b, x2 = b;
+  first.Solve(x1);
+  second.Solve(x2);
+  EXPECT_LT((M * x1 - b).norm(), 1e-11 * b.norm());
+  EXPECT_LT((M2 * x2 - b).norm(), 1e-11 * b.norm());
+  // Another constraint-set vector is another analysis (the ordering differs).
+  std::vector<int> sets(static_cast<std::size_t>(n1 + n2), 0);
+  sets.back() = 1;
+  AnalyzeAndFactor(M, n1, other_sets, sets);
+  EXPECT_NE(other_sets.symbolic(), first.symbolic());
+  EXPECT_EQ(other_sets.permutation().back(), n1 + n2 - 1);  // set 1 is eliminated last
+  // Another pattern is another analysis too.
+  Eigen::MatrixXd M3 = M;
+  M3(0, n1 + n2 - 1) = M3(n1 + n2 - 1, 0) = M3(0, n1 + n2 - 1) == 0.0 ? 0.5 : 0.0;
+  QuasiDefiniteLdl third;
+  AnalyzeAndFactor(M3, n1, third);
+  EXPECT_NE(third.symbolic(), first.symbolic());
+  Eigen::VectorXd x3 = b;
+  third.Solve(x3);
+  EXPECT_LT((M3 * x3 - b).norm(), 1e-11 * b.norm());
+}
+
+TEST(QuasiDefiniteLdl, AnalysesStayCorrectAfterTheCacheEvictsThem) {
+  // More distinct patterns than the cache holds: every factorization still
+  // solves its own matrix, and the first pattern is analyzed again.
+  const Eigen::MatrixXd M0 = RandomQuasiDefinite(8, 6, 100);
+  QuasiDefiniteLdl keep;
+  AnalyzeAndFactor(M0, 8, keep);
+  for (unsigned seed = 101; seed < 101 + 80; ++seed) {
+    const Eigen::MatrixXd M = RandomQuasiDefinite(8, 6, seed);
+    QuasiDefiniteLdl ldl;
+    AnalyzeAndFactor(M, 8, ldl);
+    Eigen::VectorXd x = Eigen::VectorXd::Ones(14);
+    ldl.Solve(x);
+    EXPECT_LT((M * x - Eigen::VectorXd::Ones(14)).norm(), 1e-11) << seed;
+  }
+  QuasiDefiniteLdl again;
+  AnalyzeAndFactor(M0, 8, again);
+  EXPECT_NE(again.symbolic(), keep.symbolic());  // evicted, analyzed anew
+  Eigen::VectorXd x = Eigen::VectorXd::Ones(14), y = x;
+  keep.Solve(x);  // the evicted analysis lives on in the factorization using it
+  again.Solve(y);
+  for (int i = 0; i < 14; ++i) EXPECT_EQ(x(i), y(i));
 }
 
 TEST(QuasiDefiniteLdl, DynamicRegularizationReplacesBadPivots) {
