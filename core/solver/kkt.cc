@@ -1,6 +1,7 @@
 #include "core/solver/kkt.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/common/error.h"
@@ -167,9 +168,11 @@ KktSolver::KktSolver(const SparseMatrix& A, const SparseMatrix& G, const ConeSet
   for (int& pos : y_diag_pos_) pos = ldl_.value_index(pos);
   for (int& pos : cone_pos_) pos = ldl_.value_index(pos);
   work_.setZero(total);
+  work2_.setZero(total);
   residual_.setZero(reduced_size());
-  correction_.setZero(reduced_size());
+  residual2_.setZero(reduced_size());
   best_.setZero(reduced_size());
+  best2_.setZero(reduced_size());
   wz_.setZero(m_);
   UpdateMatrices();
 }
@@ -296,6 +299,66 @@ double KktSolver::Solve(const Eigen::Ref<const Eigen::VectorXd>& rhs,
     if (5.0 * error > best_error) break;
   }
   return error;
+}
+
+std::array<double, 2> KktSolver::SolvePair(const Eigen::Ref<const Eigen::VectorXd>& rhs1,
+                                           Eigen::Ref<Eigen::VectorXd> solution1,
+                                           const Eigen::Ref<const Eigen::VectorXd>& rhs2,
+                                           Eigen::Ref<Eigen::VectorXd> solution2,
+                                           int refinement_steps, double tolerance) {
+  // Solve()'s refinement, run for both columns side by side: while both
+  // still refine, their triangular solves share one pass over the factor.
+  const int nr = reduced_size();
+  const Eigen::Ref<const Eigen::VectorXd>* rhs[2] = {&rhs1, &rhs2};
+  Eigen::Ref<Eigen::VectorXd>* solution[2] = {&solution1, &solution2};
+  Eigen::VectorXd* work[2] = {&work_, &work2_};
+  Eigen::VectorXd* residual[2] = {&residual_, &residual2_};
+  Eigen::VectorXd* best[2] = {&best_, &best2_};
+  double threshold[2], error[2], best_error[2];
+  bool refining[2] = {true, true};
+  for (int c = 0; c < 2; ++c) {
+    threshold[c] = tolerance * (1.0 + rhs[c]->lpNorm<Eigen::Infinity>());
+    work[c]->head(nr) = *rhs[c];
+    work[c]->tail(work[c]->size() - nr).setZero();
+  }
+  ldl_.SolvePair(work_, work2_);
+  for (int c = 0; c < 2; ++c) {
+    *solution[c] = work[c]->head(nr);
+    Multiply(*solution[c], *residual[c]);
+    *residual[c] = *rhs[c] - *residual[c];
+    error[c] = residual[c]->lpNorm<Eigen::Infinity>();
+  }
+  for (int step = 0; step < refinement_steps; ++step) {
+    for (int c = 0; c < 2; ++c) refining[c] = refining[c] && error[c] > threshold[c];
+    if (!refining[0] && !refining[1]) break;
+    for (int c = 0; c < 2; ++c) {
+      if (!refining[c]) continue;
+      *best[c] = *solution[c];
+      best_error[c] = error[c];
+      work[c]->head(nr) = *residual[c];
+      work[c]->tail(work[c]->size() - nr).setZero();
+    }
+    if (refining[0] && refining[1]) {
+      ldl_.SolvePair(work_, work2_);
+    } else {
+      ldl_.Solve(refining[0] ? work_ : work2_);
+    }
+    for (int c = 0; c < 2; ++c) {
+      if (!refining[c]) continue;
+      *solution[c] += work[c]->head(nr);
+      Multiply(*solution[c], *residual[c]);
+      *residual[c] = *rhs[c] - *residual[c];
+      error[c] = residual[c]->lpNorm<Eigen::Infinity>();
+      if (!(error[c] < best_error[c])) {
+        *solution[c] = *best[c];
+        error[c] = best_error[c];
+        refining[c] = false;
+      } else if (5.0 * error[c] > best_error[c]) {
+        refining[c] = false;
+      }
+    }
+  }
+  return {error[0], error[1]};
 }
 
 }  // namespace corridor::socp

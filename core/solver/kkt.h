@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <vector>
 
 #include "core/solver/cones.h"
@@ -58,6 +59,16 @@ class KktSolver {
   double Solve(const Eigen::Ref<const Eigen::VectorXd>& rhs, Eigen::Ref<Eigen::VectorXd> solution,
                int refinement_steps, double tolerance);
 
+  // Solve() for two right-hand sides at once, the triangular solves of both
+  // sharing one pass over the factor while both refine. Each solution is
+  // bit-identical to Solve() on its right-hand side alone. Returns the two
+  // final residual infinity norms.
+  std::array<double, 2> SolvePair(const Eigen::Ref<const Eigen::VectorXd>& rhs1,
+                                  Eigen::Ref<Eigen::VectorXd> solution1,
+                                  const Eigen::Ref<const Eigen::VectorXd>& rhs2,
+                                  Eigen::Ref<Eigen::VectorXd> solution2, int refinement_steps,
+                                  double tolerance);
+
   // out = K v for the unregularized reduced matrix (sizes n + p + m).
   void Multiply(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) const;
 
@@ -84,7 +95,9 @@ class KktSolver {
   // Indices (in the expanded system) of the two extra rows of each expanded cone.
   std::vector<int> expanded_cone_, extra_u_;
   // Workspaces.
-  Eigen::VectorXd work_, residual_, correction_, best_;
+  // Workspaces of the two columns of SolvePair (Solve uses the first).
+  Eigen::VectorXd work_, residual_, best_;
+  Eigen::VectorXd work2_, residual2_, best2_;
   Eigen::VectorXd wz_;
   int last_regularized_ = 0;
 };

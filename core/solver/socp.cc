@@ -210,7 +210,7 @@ struct Solver::Impl {
   Eigen::VectorXd rx, ry, rz, aty_gtz, ax, gx;
   double rtau = 0.0;
   // Directions and KKT vectors.
-  Eigen::VectorXd dx, dy, dz, ds, sol1, sol2, rhs;
+  Eigen::VectorXd dx, dy, dz, ds, sol1, sol2, rhs, rhs2;
   Eigen::VectorXd ds_prime, wds, tmp1, tmp2, tmp3, ds_aff_scaled, dz_aff_scaled;
   // The caller's data, unequilibrated, against which an infeasibility
   // certificate is checked before it is reported, and its workspaces.
@@ -240,6 +240,7 @@ struct Solver::Impl {
     sol1.setZero(nr);
     sol2.setZero(nr);
     rhs.setZero(nr);
+    rhs2.setZero(nr);
     ds_prime.setZero(m);
     wds.setZero(m);
     tmp1.setZero(m);
@@ -449,6 +450,11 @@ struct Solver::Impl {
   void KktSolve(const Eigen::VectorXd& r, Eigen::VectorXd& out) {
     kkt->Solve(r, out, settings.refinement_steps, settings.refinement_tolerance);
   }
+  // The same for two right-hand sides at once (the same results).
+  void KktSolvePair(const Eigen::VectorXd& r1, Eigen::VectorXd& out1, const Eigen::VectorXd& r2,
+                    Eigen::VectorXd& out2) {
+    kkt->SolvePair(r1, out1, r2, out2, settings.refinement_steps, settings.refinement_tolerance);
+  }
 
   // Moves v into the interior of K if needed: v += (1 + alpha) e when the
   // smallest shift alpha with v + alpha e in K is >= -1e-3.
@@ -464,19 +470,18 @@ struct Solver::Impl {
     cones.SetIdentityScaling(scaling);
     kkt->Factor(scaling, settings.dynamic_regularization_epsilon,
                 settings.dynamic_regularization_delta);
-    // Primal: min ||G x - h||^2 subject to A x = b; s = h - G x.
+    // Primal: min ||G x - h||^2 subject to A x = b; s = h - G x. Dual:
+    // min ||z||^2 subject to A'y + G'z + c = 0.
     rhs.head(n).setZero();
     rhs.segment(n, p) = b;
     rhs.tail(m) = h;
-    KktSolve(rhs, sol2);
-    x = sol2.head(n);
-    s = -sol2.tail(m);
+    rhs2.head(n) = -c;
+    rhs2.segment(n, p).setZero();
+    rhs2.tail(m).setZero();
+    KktSolvePair(rhs, sol1, rhs2, sol2);
+    x = sol1.head(n);
+    s = -sol1.tail(m);
     ShiftToInterior(s);
-    // Dual: min ||z||^2 subject to A'y + G'z + c = 0.
-    rhs.head(n) = -c;
-    rhs.segment(n, p).setZero();
-    rhs.tail(m).setZero();
-    KktSolve(rhs, sol2);
     y = sol2.segment(n, p);
     z = sol2.tail(m);
     ShiftToInterior(z);
@@ -642,17 +647,15 @@ struct Solver::Impl {
       const Eigen::VectorXd& lambda = scaling.lambda;
       const double mu = (s.dot(z) + tau * kappa) / nu;
 
-      // sol1 solves K sol1 = [-c; b; h].
+      // sol1 solves K sol1 = [-c; b; h], and sol2 the affine (predictor)
+      // direction's system: ds' = -lambda, so W ds' = -s.
       rhs.head(n) = -c;
       rhs.segment(n, p) = b;
       rhs.tail(m) = h;
-      KktSolve(rhs, sol1);
-
-      // Affine (predictor) direction: ds' = -lambda, so W ds' = -s.
-      rhs.head(n) = -rx;
-      rhs.segment(n, p) = -ry;
-      rhs.tail(m) = s - rz;
-      KktSolve(rhs, sol2);
+      rhs2.head(n) = -rx;
+      rhs2.segment(n, p) = -ry;
+      rhs2.tail(m) = s - rz;
+      KktSolvePair(rhs, sol1, rhs2, sol2);
       double dtau_aff = 0.0, dkappa_aff = 0.0;
       AssembleDirection(1.0, -rtau, -tau * kappa, dtau_aff, dkappa_aff);
       const double alpha_aff = std::min(1.0, StepLength(dtau_aff, dkappa_aff));

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 
+#include <array>
 #include <random>
 
 #include "tests/core/solver/test_problems.h"
@@ -65,6 +66,40 @@ TEST_P(KktTest, SolvesAgainstTheDenseMatrix) {
   // Without refinement the static regularization leaves a small error only.
   kkt.Solve(rhs, sol, 0, 1e-14);
   EXPECT_LT((sol - reference).norm(), 1e-5 * reference.norm());
+}
+
+TEST_P(KktTest, SolvePairIsBitIdenticalToTwoSolves) {
+  const int dense_max = GetParam();
+  const Cones cs{4, {3, 6, 1, 9}};
+  const ConeSet cones(cs);
+  const int n = 10, p = 3, m = cones.dimension();
+  const SparseMatrix A = testing::RandomSparse(p, n, 0.4, 1, 2);
+  const SparseMatrix G = testing::RandomSparse(m, n, 0.3, 3, 4);
+  std::mt19937 rng(7);
+  const Eigen::VectorXd s = testing::InteriorPoint(cs, rng);
+  const Eigen::VectorXd z = testing::InteriorPoint(cs, rng);
+  NtScaling w;
+  cones.Allocate(w);
+  ASSERT_TRUE(cones.ComputeScaling(s, z, w));
+  KktSolver kkt(A, G, cones, dense_max, 1e-6, 1e-8);
+  ASSERT_TRUE(kkt.Factor(w, 1e-13, 2e-7));
+  // The first right-hand side is small, so that its absolute refinement
+  // threshold (tolerance * (1 + ||rhs||)) is reached steps before the
+  // second's: the two columns stop refining after different steps.
+  const Eigen::VectorXd r1 = 1e-6 * Eigen::VectorXd::Random(n + p + m);
+  const Eigen::VectorXd r2 = Eigen::VectorXd::Random(n + p + m);
+  for (const int steps : {0, 1, 2, 10}) {
+    Eigen::VectorXd a1(n + p + m), a2(n + p + m), b1(n + p + m), b2(n + p + m);
+    const double e1 = kkt.Solve(r1, a1, steps, 1e-14);
+    const double e2 = kkt.Solve(r2, a2, steps, 1e-14);
+    const std::array<double, 2> e = kkt.SolvePair(r1, b1, r2, b2, steps, 1e-14);
+    EXPECT_EQ(e[0], e1) << steps;
+    EXPECT_EQ(e[1], e2) << steps;
+    for (int i = 0; i < n + p + m; ++i) {
+      ASSERT_EQ(a1(i), b1(i)) << steps << " " << i;
+      ASSERT_EQ(a2(i), b2(i)) << steps << " " << i;
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(DenseAndExpanded, KktTest, ::testing::Values(64, 2));
