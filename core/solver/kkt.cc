@@ -234,14 +234,27 @@ bool KktSolver::Factor(const NtScaling& scaling, double epsilon, double delta) {
 
 void KktSolver::Multiply(const Eigen::Ref<const Eigen::VectorXd>& v,
                          Eigen::Ref<Eigen::VectorXd> out) const {
-  const double* x = v.data();
-  const double* y = v.data() + n_;
-  const double* z = v.data() + n_ + p_;
-  double* ox = out.data();
-  double* oy = out.data() + n_;
-  double* oz = out.data() + n_ + p_;
-  for (int i = 0; i < p_; ++i) oy[i] = 0.0;
-  for (int i = 0; i < m_; ++i) oz[i] = 0.0;
+  const double* in[1] = {v.data()};
+  double* result[1] = {out.data()};
+  MultiplyColumns<1>(in, result);
+}
+
+void KktSolver::MultiplyPair(const Eigen::Ref<const Eigen::VectorXd>& v1,
+                             const Eigen::Ref<const Eigen::VectorXd>& v2,
+                             Eigen::Ref<Eigen::VectorXd> out1,
+                             Eigen::Ref<Eigen::VectorXd> out2) const {
+  const double* in[2] = {v1.data(), v2.data()};
+  double* result[2] = {out1.data(), out2.data()};
+  MultiplyColumns<2>(in, result);
+}
+
+template <std::size_t kColumns>
+void KktSolver::MultiplyColumns(const double* const* v, double* const* out) const {
+  // One pass over A and G for all columns; each column sees the operations
+  // of the one-column product in the same order.
+  for (std::size_t c = 0; c < kColumns; ++c) {
+    for (int i = 0; i < p_ + m_; ++i) out[c][n_ + i] = 0.0;
+  }
   const int* ao = A_.outerIndexPtr();
   const int* ai = A_.innerIndexPtr();
   const double* av = A_.valuePtr();
@@ -249,23 +262,32 @@ void KktSolver::Multiply(const Eigen::Ref<const Eigen::VectorXd>& v,
   const int* gi = G_.innerIndexPtr();
   const double* gv = G_.valuePtr();
   for (int j = 0; j < n_; ++j) {
-    double sum = 0.0;
-    const double xj = x[j];
+    double sum[kColumns] = {};
+    double xj[kColumns];
+    for (std::size_t c = 0; c < kColumns; ++c) xj[c] = v[c][j];
     for (int p = ao[j]; p < ao[j + 1]; ++p) {
-      sum += av[p] * y[ai[p]];
-      oy[ai[p]] += av[p] * xj;
+      for (std::size_t c = 0; c < kColumns; ++c) {
+        sum[c] += av[p] * v[c][n_ + ai[p]];
+        out[c][n_ + ai[p]] += av[p] * xj[c];
+      }
     }
     for (int p = go[j]; p < go[j + 1]; ++p) {
-      sum += gv[p] * z[gi[p]];
-      oz[gi[p]] += gv[p] * xj;
+      for (std::size_t c = 0; c < kColumns; ++c) {
+        sum[c] += gv[p] * v[c][n_ + p_ + gi[p]];
+        out[c][n_ + p_ + gi[p]] += gv[p] * xj[c];
+      }
     }
-    ox[j] = quadratic_ ? sum + (*quadratic_)(j)*xj : sum;
+    for (std::size_t c = 0; c < kColumns; ++c)
+      out[c][j] = quadratic_ ? sum[c] + (*quadratic_)(j)*xj[c] : sum[c];
   }
-  Eigen::Map<const Eigen::VectorXd> zmap(z, m_);
-  // wz_ is a workspace; Multiply is logically const.
+  // wz_ is a workspace; the product is logically const.
   auto& wz = const_cast<Eigen::VectorXd&>(wz_);
-  cones_.ApplyWSquared(*scaling_, zmap, wz);
-  for (int i = 0; i < m_; ++i) oz[i] -= wz(i);
+  for (std::size_t c = 0; c < kColumns; ++c) {
+    const Eigen::Map<const Eigen::VectorXd> zmap(v[c] + n_ + p_, m_);
+    cones_.ApplyWSquared(*scaling_, zmap, wz);
+    double* oz = out[c] + n_ + p_;
+    for (int i = 0; i < m_; ++i) oz[i] -= wz(i);
+  }
 }
 
 double KktSolver::Solve(const Eigen::Ref<const Eigen::VectorXd>& rhs,
@@ -322,9 +344,10 @@ std::array<double, 2> KktSolver::SolvePair(const Eigen::Ref<const Eigen::VectorX
     work[c]->tail(work[c]->size() - nr).setZero();
   }
   ldl_.SolvePair(work_, work2_);
+  solution1 = work_.head(nr);
+  solution2 = work2_.head(nr);
+  MultiplyPair(solution1, solution2, residual_, residual2_);
   for (int c = 0; c < 2; ++c) {
-    *solution[c] = work[c]->head(nr);
-    Multiply(*solution[c], *residual[c]);
     *residual[c] = *rhs[c] - *residual[c];
     error[c] = residual[c]->lpNorm<Eigen::Infinity>();
   }
@@ -340,13 +363,17 @@ std::array<double, 2> KktSolver::SolvePair(const Eigen::Ref<const Eigen::VectorX
     }
     if (refining[0] && refining[1]) {
       ldl_.SolvePair(work_, work2_);
+      solution1 += work_.head(nr);
+      solution2 += work2_.head(nr);
+      MultiplyPair(solution1, solution2, residual_, residual2_);
     } else {
-      ldl_.Solve(refining[0] ? work_ : work2_);
+      const int c = refining[0] ? 0 : 1;
+      ldl_.Solve(*work[c]);
+      *solution[c] += work[c]->head(nr);
+      Multiply(*solution[c], *residual[c]);
     }
     for (int c = 0; c < 2; ++c) {
       if (!refining[c]) continue;
-      *solution[c] += work[c]->head(nr);
-      Multiply(*solution[c], *residual[c]);
       *residual[c] = *rhs[c] - *residual[c];
       error[c] = residual[c]->lpNorm<Eigen::Infinity>();
       if (!(error[c] < best_error[c])) {

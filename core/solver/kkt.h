@@ -71,12 +71,21 @@ class KktSolver {
 
   // out = K v for the unregularized reduced matrix (sizes n + p + m).
   void Multiply(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) const;
+  // Multiply() of two vectors in one pass over A and G, each product
+  // bit-identical to Multiply() alone.
+  void MultiplyPair(const Eigen::Ref<const Eigen::VectorXd>& v1,
+                    const Eigen::Ref<const Eigen::VectorXd>& v2, Eigen::Ref<Eigen::VectorXd> out1,
+                    Eigen::Ref<Eigen::VectorXd> out2) const;
 
   int reduced_size() const { return n_ + p_ + m_; }
   int expanded_size() const { return ldl_.size(); }
   long long factor_nonzeros() const { return ldl_.factor_nonzeros(); }
 
  private:
+  // The products of Multiply() for kColumns vectors v[c] into out[c].
+  template <std::size_t kColumns>
+  void MultiplyColumns(const double* const* v, double* const* out) const;
+
   const SparseMatrix& A_;
   const SparseMatrix& G_;
   const ConeSet& cones_;

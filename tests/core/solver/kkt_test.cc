@@ -68,7 +68,7 @@ TEST_P(KktTest, SolvesAgainstTheDenseMatrix) {
   EXPECT_LT((sol - reference).norm(), 1e-5 * reference.norm());
 }
 
-TEST_P(KktTest, SolvePairIsBitIdenticalToTwoSolves) {
+TEST_P(KktTest, SolvePairAndMultiplyPairAreBitIdenticalToTwoCalls) {
   const int dense_max = GetParam();
   const Cones cs{4, {3, 6, 1, 9}};
   const ConeSet cones(cs);
@@ -88,6 +88,16 @@ TEST_P(KktTest, SolvePairIsBitIdenticalToTwoSolves) {
   // second's: the two columns stop refining after different steps.
   const Eigen::VectorXd r1 = 1e-6 * Eigen::VectorXd::Random(n + p + m);
   const Eigen::VectorXd r2 = Eigen::VectorXd::Random(n + p + m);
+  {
+    Eigen::VectorXd k1(n + p + m), k2(n + p + m), j1(n + p + m), j2(n + p + m);
+    kkt.Multiply(r1, k1);
+    kkt.Multiply(r2, k2);
+    kkt.MultiplyPair(r1, r2, j1, j2);
+    for (int i = 0; i < n + p + m; ++i) {
+      ASSERT_EQ(k1(i), j1(i)) << i;
+      ASSERT_EQ(k2(i), j2(i)) << i;
+    }
+  }
   for (const int steps : {0, 1, 2, 10}) {
     Eigen::VectorXd a1(n + p + m), a2(n + p + m), b1(n + p + m), b2(n + p + m);
     const double e1 = kkt.Solve(r1, a1, steps, 1e-14);
