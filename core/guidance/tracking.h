@@ -99,8 +99,11 @@ struct TrackingSettings {
   // Path constraints are softened with a slack s_i >= 0 per node
   // (p / p_max <= 1 + s_i) penalized by this weight, so the QCQP stays
   // feasible when a dispersion makes a limit unattainable and then minimizes
-  // the excess instead of failing.
-  double path_slack_weight = 1e3;
+  // the excess instead of failing. 100 rather than 1000: the same campaign
+  // outcomes with far fewer tracking QCQPs ending other than optimal (the
+  // slack of a limit active at the heat-rate peak is where the interior
+  // point stalls; docs/performance.md, part 6).
+  double path_slack_weight = 100.0;
   // The linearized path constraints hold each limit scaled by (1 - margin).
   // Guidance predicts heat rate, dynamic pressure and load with the nominal
   // density and aerodynamics, and applies each plan open loop for a whole
