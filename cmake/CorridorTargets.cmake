@@ -12,6 +12,12 @@ function(corridor_apply_warnings target)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    # GCC's instrumentation makes -Wmaybe-uninitialized report variables
+    # inside libstdc++'s std::function and std::regex (config_node.cc) that
+    # are initialized; with -Werror that stopped the sanitizer build.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+    endif()
   endif()
 endfunction()
 
