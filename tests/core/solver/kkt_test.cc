@@ -33,19 +33,39 @@ Eigen::MatrixXd DenseKkt(const SparseMatrix& A, const SparseMatrix& G, const Con
 
 class KktTest : public ::testing::TestWithParam<int> {};
 
+// A small random system: 10 variables, 3 equalities, an orthant of 4 and
+// cones of dimensions 3, 6, 1 and 9, scaled at a random interior point
+// drawn from `seed`.
+struct RandomSystem {
+  explicit RandomSystem(unsigned seed)
+      : cs{4, {3, 6, 1, 9}},
+        cones(cs),
+        m(cones.dimension()),
+        A(testing::RandomSparse(p, n, 0.4, 1, 2)),
+        G(testing::RandomSparse(m, n, 0.3, 3, 4)) {
+    std::mt19937 rng(seed);
+    const Eigen::VectorXd s = testing::InteriorPoint(cs, rng);
+    const Eigen::VectorXd z = testing::InteriorPoint(cs, rng);
+    cones.Allocate(w);
+    scaled = cones.ComputeScaling(s, z, w);
+  }
+  Cones cs;
+  ConeSet cones;
+  int n = 10, p = 3, m;
+  SparseMatrix A, G;
+  NtScaling w;
+  bool scaled = false;
+};
+
 TEST_P(KktTest, SolvesAgainstTheDenseMatrix) {
   const int dense_max = GetParam();  // 64: all cones dense; 2: cones of dim > 2 expanded
-  const Cones cs{4, {3, 6, 1, 9}};
-  const ConeSet cones(cs);
-  const int n = 10, p = 3, m = cones.dimension();
-  const SparseMatrix A = testing::RandomSparse(p, n, 0.4, 1, 2);
-  const SparseMatrix G = testing::RandomSparse(m, n, 0.3, 3, 4);
-  std::mt19937 rng(5);
-  const Eigen::VectorXd s = testing::InteriorPoint(cs, rng);
-  const Eigen::VectorXd z = testing::InteriorPoint(cs, rng);
-  NtScaling w;
-  cones.Allocate(w);
-  ASSERT_TRUE(cones.ComputeScaling(s, z, w));
+  const RandomSystem sys(5);
+  ASSERT_TRUE(sys.scaled);
+  const ConeSet& cones = sys.cones;
+  const int n = sys.n, p = sys.p, m = sys.m;
+  const SparseMatrix& A = sys.A;
+  const SparseMatrix& G = sys.G;
+  const NtScaling& w = sys.w;
   KktSolver kkt(A, G, cones, dense_max, 1e-8, 1e-8);
   if (dense_max < 9) {
     EXPECT_EQ(kkt.expanded_size(), n + p + m + 2 * 3);
@@ -70,19 +90,11 @@ TEST_P(KktTest, SolvesAgainstTheDenseMatrix) {
 
 TEST_P(KktTest, SolvePairAndMultiplyPairAreBitIdenticalToTwoCalls) {
   const int dense_max = GetParam();
-  const Cones cs{4, {3, 6, 1, 9}};
-  const ConeSet cones(cs);
-  const int n = 10, p = 3, m = cones.dimension();
-  const SparseMatrix A = testing::RandomSparse(p, n, 0.4, 1, 2);
-  const SparseMatrix G = testing::RandomSparse(m, n, 0.3, 3, 4);
-  std::mt19937 rng(7);
-  const Eigen::VectorXd s = testing::InteriorPoint(cs, rng);
-  const Eigen::VectorXd z = testing::InteriorPoint(cs, rng);
-  NtScaling w;
-  cones.Allocate(w);
-  ASSERT_TRUE(cones.ComputeScaling(s, z, w));
-  KktSolver kkt(A, G, cones, dense_max, 1e-6, 1e-8);
-  ASSERT_TRUE(kkt.Factor(w, 1e-13, 2e-7));
+  const RandomSystem sys(7);
+  ASSERT_TRUE(sys.scaled);
+  const int n = sys.n, p = sys.p, m = sys.m;
+  KktSolver kkt(sys.A, sys.G, sys.cones, dense_max, 1e-6, 1e-8);
+  ASSERT_TRUE(kkt.Factor(sys.w, 1e-13, 2e-7));
   // The first right-hand side is small, so that its absolute refinement
   // threshold (tolerance * (1 + ||rhs||)) is reached steps before the
   // second's: the two columns stop refining after different steps.
