@@ -232,6 +232,30 @@ TEST_F(TrackingProblem, KeepsTheBankOnTheReferencesSideOfZero) {
   EXPECT_LT((kept.plan.x.front() - x0).cwiseAbs().maxCoeff(), 1e-9);
 }
 
+// Under Corridor's law the first node's bank is the measured one, fixed by
+// the initial condition: the bank bounds apply from the second node on. A
+// measured bank 45 deg off the reference, outside the 40 deg bank-error
+// bound (after an actuator lag or a fallback), leaves the QCQP feasible; the
+// plan starts at the measured bank and is back within the bound at the next
+// node (the 10 deg/s rate limit allows 80 deg in the 8 s interval). With the
+// bounds on the first node too the QCQP was infeasible.
+TEST_F(TrackingProblem, AMeasuredBankOutsideItsBoundsIsTheStartNotAConstraint) {
+  TrackingSettings t = Exact();
+  t.bank_error_max_deg = 40.0;
+  models::Vector7 x0 = grid_->x.front();
+  const double ref_bank = x0[models::kSigma];
+  x0[models::kSigma] = ref_bank + (ref_bank >= 0.0 ? -1.0 : 1.0) * 45.0 * models::kDegToRad;
+  const TrackingResult r = SolveTracking(*model_, *grid_, x0, mission_->limits, t);
+  ASSERT_TRUE(r.usable) << socp::ToString(r.status);
+  EXPECT_EQ(r.status, socp::Status::kOptimal);
+  EXPECT_LT((r.plan.x.front() - x0).cwiseAbs().maxCoeff(), 1e-9);
+  for (std::size_t k = 1; k < r.plan.size(); ++k) {
+    EXPECT_LE(std::abs(r.plan.x[k][models::kSigma] - grid_->x[k][models::kSigma]),
+              40.0 * models::kDegToRad + 1e-7)
+        << k;
+  }
+}
+
 TEST_F(TrackingProblem, PathMarginTightensTheLinearizedLimits) {
   // The reference rides the dynamic-pressure limit late in the flight. With
   // a 5 % margin the plan's linearized dynamic pressure stays at or under
