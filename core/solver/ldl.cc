@@ -87,8 +87,8 @@ std::shared_ptr<const LdlSymbolic> ComputeSymbolic(int n, const std::vector<int>
     double control[CAMD_CONTROL];
     double info[CAMD_INFO];
     camd_defaults(control);
-    const int status = camd_order(n, col_start.data(), rows.data(), sym->perm.data(), control,
-                                  info, constraint_sets.data());
+    const int status = camd_order(n, col_start.data(), rows.data(), sym->perm.data(), control, info,
+                                  constraint_sets.data());
     if (status != CAMD_OK && status != CAMD_OK_BUT_JUMBLED) {
       throw ApiError("QuasiDefiniteLdl::Analyze: CAMD ordering failed with status " +
                      std::to_string(status));
@@ -184,9 +184,7 @@ std::shared_ptr<const LdlSymbolic> ComputeSymbolic(int n, const std::vector<int>
 std::uint64_t HashPattern(int n, const std::vector<int>& col_start, const std::vector<int>& rows,
                           const std::vector<int>& constraint_sets) {
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the three arrays
-  auto mix = [&h](int v) {
-    h = (h ^ static_cast<std::uint32_t>(v)) * 1099511628211ull;
-  };
+  auto mix = [&h](int v) { h = (h ^ static_cast<std::uint32_t>(v)) * 1099511628211ull; };
   mix(n);
   for (const int v : col_start) mix(v);
   for (const int v : rows) mix(v);
@@ -218,11 +216,10 @@ SymbolicCache& ThreadCache() {
 }  // namespace
 
 std::size_t LdlSymbolic::bytes() const {
-  const std::size_t ints = key_col_start.size() + key_rows.size() + key_sets.size() +
-                           perm.size() + inverse_perm.size() + c_start.size() + c_rows.size() +
-                           entry_map.size() + l_start.size() + l_rows.size() + row_start.size() +
-                           row_columns.size() + row_positions.size() +
-                           row_sorted_columns.size() + row_slot.size();
+  const std::size_t ints = key_col_start.size() + key_rows.size() + key_sets.size() + perm.size() +
+                           inverse_perm.size() + c_start.size() + c_rows.size() + entry_map.size() +
+                           l_start.size() + l_rows.size() + row_start.size() + row_columns.size() +
+                           row_positions.size() + row_sorted_columns.size() + row_slot.size();
   return ints * sizeof(int);
 }
 
@@ -351,7 +348,8 @@ void QuasiDefiniteLdl::SolvePair(Eigen::Ref<Eigen::VectorXd> b1, Eigen::Ref<Eige
   for (std::size_t k = 0; k < un; ++k) {
     double x1 = w[2 * k], x2 = w[2 * k + 1];
     for (int t = sym.row_start[k]; t < sym.row_start[k + 1]; ++t) {
-      const auto c = 2 * static_cast<std::size_t>(sym.row_sorted_columns[static_cast<std::size_t>(t)]);
+      const auto c =
+          2 * static_cast<std::size_t>(sym.row_sorted_columns[static_cast<std::size_t>(t)]);
       const double l = row_values_[static_cast<std::size_t>(t)];
       x1 -= l * w[c];
       x2 -= l * w[c + 1];

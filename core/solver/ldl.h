@@ -62,9 +62,7 @@ class QuasiDefiniteLdl {
   int size() const { return n_; }
   // Position in values() of the input entry number `entry` (in the order of
   // `rows` given to Analyze()).
-  int value_index(int entry) const {
-    return symbolic_->entry_map[static_cast<std::size_t>(entry)];
-  }
+  int value_index(int entry) const { return symbolic_->entry_map[static_cast<std::size_t>(entry)]; }
   // Values of the permuted matrix, written by the caller through value_index().
   double* values() { return values_.data(); }
 

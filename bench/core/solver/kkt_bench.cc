@@ -30,7 +30,8 @@ namespace {
 
 // A problem, its cones and a scaling at a random interior point.
 struct KktCase {
-  explicit KktCase(int nodes) : problem(bench::EntryShapedProblem(nodes, 0.0)), cones(problem.cones) {
+  explicit KktCase(int nodes)
+      : problem(bench::EntryShapedProblem(nodes, 0.0)), cones(problem.cones) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     const int m = cones.dimension();
@@ -89,35 +90,31 @@ void BM_KktFactor(benchmark::State& state) {
   SetCounters(state, kkt);
 }
 
-void BM_KktTwoSolves(benchmark::State& state) {
+// Two refined solves of the factored system per iteration: one after the
+// other (pair = false) or side by side with SolvePair (pair = true).
+void SolveTwo(benchmark::State& state, bool pair) {
   const KktCase c(static_cast<int>(state.range(0)));
   KktSolver kkt = c.MakeSolver();
   kkt.Factor(c.scaling, kEpsilon, kDelta);
   const Settings defaults;
+  const int steps = defaults.refinement_steps;
+  const double tolerance = defaults.refinement_tolerance;
   Eigen::VectorXd x1(c.rhs1.size()), x2(c.rhs1.size());
   for (auto _ : state) {
-    kkt.Solve(c.rhs1, x1, defaults.refinement_steps, defaults.refinement_tolerance);
-    kkt.Solve(c.rhs2, x2, defaults.refinement_steps, defaults.refinement_tolerance);
+    if (pair) {
+      kkt.SolvePair(c.rhs1, x1, c.rhs2, x2, steps, tolerance);
+    } else {
+      kkt.Solve(c.rhs1, x1, steps, tolerance);
+      kkt.Solve(c.rhs2, x2, steps, tolerance);
+    }
     benchmark::DoNotOptimize(x1.data());
     benchmark::DoNotOptimize(x2.data());
   }
   SetCounters(state, kkt);
 }
 
-void BM_KktSolvePair(benchmark::State& state) {
-  const KktCase c(static_cast<int>(state.range(0)));
-  KktSolver kkt = c.MakeSolver();
-  kkt.Factor(c.scaling, kEpsilon, kDelta);
-  const Settings defaults;
-  Eigen::VectorXd x1(c.rhs1.size()), x2(c.rhs1.size());
-  for (auto _ : state) {
-    kkt.SolvePair(c.rhs1, x1, c.rhs2, x2, defaults.refinement_steps,
-                  defaults.refinement_tolerance);
-    benchmark::DoNotOptimize(x1.data());
-    benchmark::DoNotOptimize(x2.data());
-  }
-  SetCounters(state, kkt);
-}
+void BM_KktTwoSolves(benchmark::State& state) { SolveTwo(state, false); }
+void BM_KktSolvePair(benchmark::State& state) { SolveTwo(state, true); }
 
 void Sizes(benchmark::internal::Benchmark* b) {
   for (const int nodes : {100, 400}) b->Arg(nodes);

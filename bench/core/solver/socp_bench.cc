@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "core/solver/cbf.h"
 #include "bench/core/solver/entry_shaped_problem.h"
+#include "core/solver/cbf.h"
 #include "core/solver/socp.h"
 
 namespace corridor::socp {
