@@ -266,7 +266,7 @@ void QuasiDefiniteLdl::Analyze(int n, const std::vector<int>& col_start,
   row_values_.assign(symbolic_->l_rows.size(), 0.0);
   d_.assign(un, 0.0);
   work_.assign(un, 0.0);
-  pair_work_.assign(2 * un, 0.0);
+  solve_work_.assign(2 * un, 0.0);
 }
 
 int QuasiDefiniteLdl::Factor(const std::vector<signed char>& sign, double epsilon, double delta) {
@@ -310,71 +310,57 @@ int QuasiDefiniteLdl::Factor(const std::vector<signed char>& sign, double epsilo
 }
 
 void QuasiDefiniteLdl::Solve(Eigen::Ref<Eigen::VectorXd> b) {
-  const LdlSymbolic& sym = *symbolic_;
-  const auto un = static_cast<std::size_t>(n_);
-  for (std::size_t k = 0; k < un; ++k) work_[k] = b(sym.perm[k]);
-  // Forward: row k of L x = b in gather form, columns in increasing order.
-  for (std::size_t k = 0; k < un; ++k) {
-    double xk = work_[k];
-    for (int t = sym.row_start[k]; t < sym.row_start[k + 1]; ++t) {
-      xk -= row_values_[static_cast<std::size_t>(t)] *
-            work_[static_cast<std::size_t>(sym.row_sorted_columns[static_cast<std::size_t>(t)])];
-    }
-    work_[k] = xk;
-  }
-  for (std::size_t j = 0; j < un; ++j) work_[j] /= d_[j];
-  for (std::size_t j = un; j-- > 0;) {
-    double xj = work_[j];
-    for (int p = sym.l_start[j]; p < sym.l_start[j + 1]; ++p) {
-      xj -= l_values_[static_cast<std::size_t>(p)] *
-            work_[static_cast<std::size_t>(sym.l_rows[static_cast<std::size_t>(p)])];
-    }
-    work_[j] = xj;
-  }
-  for (std::size_t k = 0; k < un; ++k) b(sym.perm[k]) = work_[k];
-  for (std::size_t k = 0; k < un; ++k) work_[k] = 0.0;
+  double* columns[1] = {b.data()};
+  SolveColumns<1>(columns);
 }
 
 void QuasiDefiniteLdl::SolvePair(Eigen::Ref<Eigen::VectorXd> b1, Eigen::Ref<Eigen::VectorXd> b2) {
+  double* columns[2] = {b1.data(), b2.data()};
+  SolveColumns<2>(columns);
+}
+
+template <std::size_t kColumns>
+void QuasiDefiniteLdl::SolveColumns(double* const* b) {
+  // The columns interleaved in solve_work_ (entry k of column c at
+  // kColumns k + c), each updated by the same operations in the same order
+  // as it would be alone, so that a pass over L serves them all.
   const LdlSymbolic& sym = *symbolic_;
-  // The two columns interleaved in pair_work_, each updated by the same
-  // operations in the same order as Solve() would apply to it alone.
   const auto un = static_cast<std::size_t>(n_);
-  double* w = pair_work_.data();
+  double* w = solve_work_.data();
   for (std::size_t k = 0; k < un; ++k) {
-    w[2 * k] = b1(sym.perm[k]);
-    w[2 * k + 1] = b2(sym.perm[k]);
+    const auto pk = static_cast<std::size_t>(sym.perm[k]);
+    for (std::size_t c = 0; c < kColumns; ++c) w[kColumns * k + c] = b[c][pk];
   }
+  // Forward: row k of L y = b in gather form, columns in increasing order.
   for (std::size_t k = 0; k < un; ++k) {
-    double x1 = w[2 * k], x2 = w[2 * k + 1];
+    double x[kColumns];
+    for (std::size_t c = 0; c < kColumns; ++c) x[c] = w[kColumns * k + c];
     for (int t = sym.row_start[k]; t < sym.row_start[k + 1]; ++t) {
-      const auto c =
-          2 * static_cast<std::size_t>(sym.row_sorted_columns[static_cast<std::size_t>(t)]);
       const double l = row_values_[static_cast<std::size_t>(t)];
-      x1 -= l * w[c];
-      x2 -= l * w[c + 1];
+      const std::size_t r =
+          kColumns * static_cast<std::size_t>(sym.row_sorted_columns[static_cast<std::size_t>(t)]);
+      for (std::size_t c = 0; c < kColumns; ++c) x[c] -= l * w[r + c];
     }
-    w[2 * k] = x1;
-    w[2 * k + 1] = x2;
+    for (std::size_t c = 0; c < kColumns; ++c) w[kColumns * k + c] = x[c];
   }
   for (std::size_t j = 0; j < un; ++j) {
-    w[2 * j] /= d_[j];
-    w[2 * j + 1] /= d_[j];
+    for (std::size_t c = 0; c < kColumns; ++c) w[kColumns * j + c] /= d_[j];
   }
+  // Backward: L' x = y over the columns of L, last to first.
   for (std::size_t j = un; j-- > 0;) {
-    double x1 = w[2 * j], x2 = w[2 * j + 1];
+    double x[kColumns];
+    for (std::size_t c = 0; c < kColumns; ++c) x[c] = w[kColumns * j + c];
     for (int p = sym.l_start[j]; p < sym.l_start[j + 1]; ++p) {
-      const auto r = 2 * static_cast<std::size_t>(sym.l_rows[static_cast<std::size_t>(p)]);
       const double l = l_values_[static_cast<std::size_t>(p)];
-      x1 -= l * w[r];
-      x2 -= l * w[r + 1];
+      const std::size_t r =
+          kColumns * static_cast<std::size_t>(sym.l_rows[static_cast<std::size_t>(p)]);
+      for (std::size_t c = 0; c < kColumns; ++c) x[c] -= l * w[r + c];
     }
-    w[2 * j] = x1;
-    w[2 * j + 1] = x2;
+    for (std::size_t c = 0; c < kColumns; ++c) w[kColumns * j + c] = x[c];
   }
   for (std::size_t k = 0; k < un; ++k) {
-    b1(sym.perm[k]) = w[2 * k];
-    b2(sym.perm[k]) = w[2 * k + 1];
+    const auto pk = static_cast<std::size_t>(sym.perm[k]);
+    for (std::size_t c = 0; c < kColumns; ++c) b[c][pk] = w[kColumns * k + c];
   }
 }
 

@@ -95,8 +95,14 @@ class QuasiDefiniteLdl {
   std::vector<double> values_;
   // Numeric factor: L by columns, L by rows (row_sorted_columns' order), D.
   std::vector<double> l_values_, row_values_, d_;
-  // Workspaces (pair_work_ holds SolvePair's two columns interleaved).
-  std::vector<double> work_, pair_work_;
+  // The triangular solves of Solve() (kColumns 1) and SolvePair() (2) on
+  // the columns b[c], each of size().
+  template <std::size_t kColumns>
+  void SolveColumns(double* const* b);
+
+  // Workspaces: Factor()'s (kept zero between rows) and the solves' (up to
+  // two columns interleaved).
+  std::vector<double> work_, solve_work_;
 };
 
 }  // namespace corridor::socp
