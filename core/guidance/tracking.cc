@@ -195,26 +195,25 @@ TrackingResult SolveTracking(const models::EntryModel& model, const scp::NodeTra
     const int sigma = v.state(i, models::kSigma);
     scp::AddPathLimits(b, v, i, path[k], lin.x[k], lim, slack + i, about);
     le({{slack + i, -1.0}}, 0.0);
-    // The bank bounds bind the decisions only. Under Corridor's law the first
-    // node's bank is the measured state, fixed by the initial equality: a
-    // bound on it would only make the QCQP infeasible when the measured bank
-    // is outside it, or pin a cone entry at a tiny fixed value the interior
-    // point cannot move when it is just inside (100-iteration stalls,
-    // docs/performance.md, part 6).
+    // The bank bounds and the bank's sign bind the decisions only. Under
+    // Corridor's law the first node's bank is the measured state, fixed by
+    // the initial equality: a bound on it would only make the QCQP infeasible
+    // when the measured bank is outside it, or pin a cone entry at a tiny
+    // fixed value the interior point cannot move when it is just inside
+    // (100-iteration stalls, docs/performance.md, part 6). Under the printed
+    // law the first node's bank is a decision and is bounded too.
     if (i > 0 || printed) {
       le({{sigma, 1.0}}, bank_error_max - off[k][models::kSigma]);
       le({{sigma, -1.0}}, bank_error_max + off[k][models::kSigma]);
       le({{sigma, 1.0}}, sigma_max - lin.x[k][models::kSigma]);
       le({{sigma, -1.0}}, sigma_max + lin.x[k][models::kSigma]);
-    }
-    // The bank stays on the reference's side of zero (see TrackingSettings);
-    // under Corridor's law the first node is the measured state and is left
-    // free, under the printed law its bank is a decision and is held too.
-    if (settings.keep_reference_bank_sign && (i > 0 || printed)) {
-      if (ref.x[k][models::kSigma] >= 0.0) {
-        le({{sigma, -1.0}}, lin.x[k][models::kSigma]);
-      } else {
-        le({{sigma, 1.0}}, -lin.x[k][models::kSigma]);
+      // The bank stays on the reference's side of zero (see TrackingSettings).
+      if (settings.keep_reference_bank_sign) {
+        if (ref.x[k][models::kSigma] >= 0.0) {
+          le({{sigma, -1.0}}, lin.x[k][models::kSigma]);
+        } else {
+          le({{sigma, 1.0}}, -lin.x[k][models::kSigma]);
+        }
       }
     }
     if (!printed) {
