@@ -131,6 +131,8 @@ const std::vector<RecordField<guidance::CycleRecord>>& CycleFields() {
       {"tracking_iterations", nullptr, false, &CycleRecord::tracking_iterations},
       {"tracking_status", nullptr, false, &CycleRecord::tracking_status},
       {"fallback", nullptr, false, &CycleRecord::fallback},
+      {"lift_estimate", "1", false, &CycleRecord::lift_estimate},
+      {"drag_estimate", "1", false, &CycleRecord::drag_estimate},
   };
   return fields;
 }

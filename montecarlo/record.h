@@ -92,8 +92,10 @@ TrialRecord MakeRecord(std::int64_t trial_index, std::vector<double> inputs,
 // The version of the binary payloads (records and the journal header). A
 // reader refuses a payload of another version.
 // 3: encoded in table order; 4: the trial record gained termination_code;
-// 5: the journal header gained the mission's data files.
-inline constexpr std::uint32_t kPayloadVersion = 5;
+// 5: the journal header gained the mission's data files; 6: the cycle
+// record gained lift_estimate and drag_estimate. Any change to the record
+// tables (TrialFields, TrialDoubleColumns, CycleFields) needs a new version.
+inline constexpr std::uint32_t kPayloadVersion = 6;
 
 // Binary payload of a record, in the machine's native byte order, and its
 // inverse. Decode throws std::runtime_error for a malformed payload.

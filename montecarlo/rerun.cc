@@ -81,7 +81,8 @@ std::string CompareRecords(const TrialRecord& a, const TrialRecord& b) {
         x.reference_iterations != y.reference_iterations ||
         x.tracking_iterations != y.tracking_iterations ||
         x.reference_status != y.reference_status || x.tracking_status != y.tracking_status ||
-        x.fallback != y.fallback) {
+        x.fallback != y.fallback || !SameBits(x.lift_estimate, y.lift_estimate) ||
+        !SameBits(x.drag_estimate, y.drag_estimate)) {
       return fmt::format("cycles[{}]", i);
     }
   }

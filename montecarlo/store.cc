@@ -358,6 +358,13 @@ std::optional<TrialRecord> ReadStoredTrialUnguarded(const std::string& path,
     }
     r.cycles.resize(rows.size());
     for (const RecordField<guidance::CycleRecord>& f : CycleFields()) {
+      if (!file.IsDataset(std::string("/cycles/") + f.name)) {
+        throw InputError(path, 0, std::string("/cycles/") + f.name,
+                         "expected this column of the store schema (stores written by Corridor "
+                         "before the in-flight aerodynamic estimate lack /cycles/lift_estimate "
+                         "and /cycles/drag_estimate; run such a campaign again with this version "
+                         "to rerun its trials)");
+      }
       std::visit(
           [&](auto member) {
             using T =

@@ -29,6 +29,7 @@ constexpr ClosedLoopRealSetting kRealSettings[] = {
 
 constexpr ClosedLoopOptionalSetting kOptionalSettings[] = {
     {"reference_proximal_weight", &ClosedLoopSettings::reference_proximal_weight, 0.0, 1e6},
+    {"aero_estimate_gain", &ClosedLoopSettings::aero_estimate_gain, 0.0, 1.0},
 };
 
 }  // namespace
@@ -64,6 +65,7 @@ void ApplySeedMethod(ClosedLoopSettings& s) {
   s.reference_infeasibility_retries = false;
   s.recovery_iterations = 0;
   s.linearize_about_plan = false;
+  s.aero_estimate_gain = 0.0;
 }
 
 ClosedLoopSettings ParseClosedLoopSettings(const ConfigNode& node, const scp::ScpSettings& base) {
@@ -162,6 +164,9 @@ ClosedLoopGuidance::ClosedLoopGuidance(const mission::Mission& mission,
       settings_(std::move(settings)),
       online_(online),
       reference_(std::move(reference)) {
+  if (!settings_.aero_estimate_gain) {
+    settings_.aero_estimate_gain = online_ ? kOnlineAeroEstimateGain : kOfflineAeroEstimateGain;
+  }
   // The tracking law discretizes its error dynamics like the reference.
   settings_.tracking.discretization = settings_.reference.discretization;
   if (!settings_.tracking.bank_error_max_deg) {
@@ -209,6 +214,11 @@ class ClosedLoopTrial final : public TrialLaw {
   CycleOutput Cycle(const CycleInput& in) override;
 
  private:
+  // The model this cycle's convex problems predict with: the nominal model,
+  // or with the aerodynamic estimate updated from `in` (see
+  // ClosedLoopSettings::aero_estimate_gain).
+  const models::EntryModel& CycleModel(const CycleInput& in);
+
   const models::EntryModel& model_;
   const mission::Limits& limits_;
   const ClosedLoopSettings& settings_;
@@ -216,10 +226,33 @@ class ClosedLoopTrial final : public TrialLaw {
   scp::NodeTrajectory reference_;  // the reference in force
   plant::BankCommand command_;     // the last good command
   scp::NodeTrajectory last_plan_;  // the last good tracking plan
+  double lift_estimate_ = 1.0;     // the filtered sensed-to-model ratios
+  double drag_estimate_ = 1.0;
+  std::optional<models::EntryModel> estimated_;  // model_ with the estimates
 };
 
+const models::EntryModel& ClosedLoopTrial::CycleModel(const CycleInput& in) {
+  const double gain = settings_.aero_estimate_gain.value_or(0.0);
+  if (gain <= 0.0 || !(in.sensed_aero.drag_g >= kAeroEstimateMinDrag_g)) {
+    return estimated_ ? *estimated_ : model_;
+  }
+  const models::Vector7 x = in.navigated.ToScaled(model_.scaling());
+  const models::AeroAccelerations predicted = model_.Aero(x[models::kR], x[models::kV]);
+  if (!(predicted.lift_g > 0.0) || !(predicted.drag_g > 0.0) || !(in.sensed_aero.lift_g > 0.0)) {
+    return estimated_ ? *estimated_ : model_;
+  }
+  auto filter = [gain](double& estimate, double ratio) {
+    ratio = std::clamp(ratio, kAeroEstimateMin, kAeroEstimateMax);
+    estimate += gain * (ratio - estimate);
+  };
+  filter(lift_estimate_, in.sensed_aero.lift_g / predicted.lift_g);
+  filter(drag_estimate_, in.sensed_aero.drag_g / predicted.drag_g);
+  estimated_ = model_.WithAeroScale(lift_estimate_, drag_estimate_);
+  return *estimated_;
+}
+
 CycleOutput ClosedLoopTrial::Cycle(const CycleInput& in) {
-  const models::EntryModel& model = model_;
+  const models::EntryModel& model = CycleModel(in);
   const int k = in.cycle;
   const double tk = in.time_s;
   const double tf = in.final_time_s;
@@ -231,6 +264,8 @@ CycleOutput ClosedLoopTrial::Cycle(const CycleInput& in) {
   CycleRecord rec;
   rec.cycle = k;
   rec.time_s = tk;
+  rec.lift_estimate = lift_estimate_;
+  rec.drag_estimate = drag_estimate_;
   // The per-cycle reference problem of online guidance: from the current
   // state to the (current) target over the remaining horizon.
   scp::ScpProblem problem;

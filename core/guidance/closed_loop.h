@@ -28,6 +28,17 @@
 
 namespace corridor::guidance {
 
+// The aerodynamic estimate (ClosedLoopSettings::aero_estimate_gain) is
+// updated only when the sensed drag is at least this (g0): above the
+// sensible atmosphere the accelerations carry no information. Each ratio is
+// clamped to [kAeroEstimateMin, kAeroEstimateMax] before it is filtered.
+inline constexpr double kAeroEstimateMinDrag_g = 0.05;
+inline constexpr double kAeroEstimateMin = 0.5;
+inline constexpr double kAeroEstimateMax = 2.0;
+// The filter gains when ClosedLoopSettings::aero_estimate_gain is unset.
+inline constexpr double kOnlineAeroEstimateGain = 0.5;
+inline constexpr double kOfflineAeroEstimateGain = 0.0;
+
 // Corridor's guidance (the default) or the guidance as printed in Wang (2018),
 // Algorithms 6.1-6.3 (ApplySeedMethod()), mirroring scp::Method.
 enum class GuidanceMethod { kCorridor, kSeed };
@@ -94,6 +105,23 @@ struct ClosedLoopSettings {
   // Algorithm 6.3 has it (one SOCP per cycle never reaches the fixed point
   // at which the term vanishes, so it damps every cycle's update).
   std::optional<double> reference_proximal_weight;
+  // In-flight estimate of the vehicle's aerodynamics. Every cycle whose
+  // sensed drag (CycleInput::sensed_aero) is at least
+  // kAeroEstimateMinDrag_g, the ratios of the sensed lift and drag
+  // accelerations to the guidance model's at the navigated state are
+  // filtered, estimate += gain (ratio - estimate), starting from 1; the
+  // cycle's convex problems (the online reference SOCP, its re-plan and the
+  // tracking QCQP) then predict with the model's lift and drag scaled by the
+  // estimates (models::EntryModel::WithAeroScale). A ratio lumps density and
+  // coefficient, since only their product acts on the trajectory; the
+  // heat-rate and dynamic-pressure predictions therefore stay nominal, while
+  // the normal load follows the scaled accelerations. 0 switches the
+  // estimate off. Unset: kOnlineAeroEstimateGain under online guidance,
+  // kOfflineAeroEstimateGain (off) under offline guidance, whose fixed
+  // reference was optimized for the nominal vehicle (measured in
+  // docs/guidance.md, "In-flight aerodynamic estimate"). The printed method
+  // has no estimate (ApplySeedMethod sets 0).
+  std::optional<double> aero_estimate_gain;
   // The per-cycle reference SOCP of online guidance (its objective, trust
   // region and solver settings; the grid and iteration count are set per cycle).
   scp::ScpSettings reference;
@@ -103,6 +131,7 @@ struct ClosedLoopSettings {
 // The guidance as printed (Algorithms 6.1-6.3): the printed tracking law and
 // weights (ApplyTrackingLaw(kPrinted)), online_start kInitialGuess,
 // reference_proximal_weight 0, no path margins, no bank-sign constraint, no
+// in-flight aerodynamic estimate (aero_estimate_gain 0), no
 // elastic retry (reference_elastic_weight 0) and no widening retries of the
 // reference (reference_infeasibility_retries false), no re-plan after a failed
 // tracking solve (recovery_iterations 0), offline linearization about the

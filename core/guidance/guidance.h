@@ -71,6 +71,11 @@ struct CycleRecord {
   int tracking_iterations = 0;
   std::string tracking_status;
   bool fallback = false;  // guidance kept the last good command
+  // The in-flight aerodynamic estimate the cycle's problems predicted with
+  // (ClosedLoopSettings::aero_estimate_gain): lift and drag scale on the
+  // guidance model, 1 when there is none.
+  double lift_estimate = 1.0;
+  double drag_estimate = 1.0;
 };
 
 // What full lift up (bank 0 from entry to the final time) achieves in a
@@ -115,6 +120,9 @@ struct CycleInput {
   // actuator's own, known exactly.
   plant::FlightState navigated;
   mission::Target target;  // the target in force (after a mission change)
+  // The aerodynamic accelerations the accelerometers sense at t_k: the true
+  // state's lift and drag in the true (dispersed) environment, in g0.
+  models::AeroAccelerations sensed_aero;
 };
 
 // The solver work of one cycle, summed into the trial's outcome.

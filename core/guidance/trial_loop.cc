@@ -77,6 +77,10 @@ TrialOutcome Guidance::Fly(const TrialSetup& setup) const {
       in.navigated = Navigated(plant.state(),
                                setup.navigation_error ? setup.navigation_error(k) : StateError{});
       in.target = flown_mission.target;
+      {
+        const models::Vector7 truth = plant.state().ToScaled(model.scaling());
+        in.sensed_aero = model.Aero(truth[models::kR], truth[models::kV], setup.environment);
+      }
       CycleOutput cycle;
       try {
         cycle = law->Cycle(in);

@@ -50,7 +50,8 @@ struct Forces {
         s.SpeedToSi(ValueOf(v)),
         aero.uses_mach() ? model.config().atmosphere->SpeedOfSound(altitude_m) : SoundSpeed{});
     // d/dr = R0 d/dh; d/dV (dimensionless) = sqrt(R0 g0) d/dV (SI).
-    const double lm = env.lift_multiplier, dm = env.drag_multiplier;
+    const double lm = env.lift_multiplier * model.lift_scale();
+    const double dm = env.drag_multiplier * model.drag_scale();
     const T cl = Chain2(c.lift * lm, c.lift_speed_gradient * lm * s.speed_m_s(), v,
                         c.lift_altitude_gradient * lm * s.length_m(), r);
     const T cd = Chain2(c.drag * dm, c.drag_speed_gradient * dm * s.speed_m_s(), v,
@@ -116,6 +117,17 @@ EntryModel::EntryModel(EntryModelConfig config)
   if (!(config_.heat_rate_density_exponent > 0.0) || !(config_.heat_rate_speed_exponent > 0.0)) {
     throw ApiError("EntryModel: heat-rate exponents must be positive");
   }
+}
+
+EntryModel EntryModel::WithAeroScale(double lift_scale, double drag_scale) const {
+  if (!(lift_scale > 0.0) || !(drag_scale > 0.0) || !std::isfinite(lift_scale) ||
+      !std::isfinite(drag_scale)) {
+    throw ApiError("EntryModel::WithAeroScale: the scales must be positive and finite");
+  }
+  EntryModel scaled = *this;
+  scaled.lift_scale_ = lift_scale;
+  scaled.drag_scale_ = drag_scale;
+  return scaled;
 }
 
 AeroAccelerations EntryModel::Aero(double radius, double speed,
@@ -204,11 +216,12 @@ PathValues EntryModel::Path(const Vector7& x, const EnvironmentDispersion& env) 
   const AeroModel& aero = config_.vehicle.aero;
   const AeroCoefficients c = aero.Evaluate(
       v, aero.uses_mach() ? config_.atmosphere->SpeedOfSound(altitude_m) : SoundSpeed{});
-  const double cl = c.lift * env.lift_multiplier, cd = c.drag * env.drag_multiplier;
-  const double dcl = c.lift_speed_gradient * env.lift_multiplier;
-  const double dcd = c.drag_speed_gradient * env.drag_multiplier;
-  const double dcl_dh = c.lift_altitude_gradient * env.lift_multiplier;
-  const double dcd_dh = c.drag_altitude_gradient * env.drag_multiplier;
+  const double lm = env.lift_multiplier * lift_scale_, dm = env.drag_multiplier * drag_scale_;
+  const double cl = c.lift * lm, cd = c.drag * dm;
+  const double dcl = c.lift_speed_gradient * lm;
+  const double dcd = c.drag_speed_gradient * dm;
+  const double dcl_dh = c.lift_altitude_gradient * lm;
+  const double dcd_dh = c.drag_altitude_gradient * dm;
   const double cr = std::sqrt(cl * cl + cd * cd);
   const double k =
       config_.vehicle.reference_area_m2 / (config_.vehicle.mass_kg * s.acceleration_m_s2());

@@ -63,6 +63,15 @@ class EntryModel {
  public:
   explicit EntryModel(EntryModelConfig config);
 
+  // This model with its lift and drag accelerations scaled by `lift_scale`
+  // and `drag_scale` (both positive): guidance's in-flight estimate of its
+  // vehicle (ClosedLoopSettings::aero_estimate_gain). Every method of the
+  // copy includes the scales, on top of an environment's multipliers where
+  // one is passed; the plant flies the unscaled model.
+  EntryModel WithAeroScale(double lift_scale, double drag_scale) const;
+  double lift_scale() const { return lift_scale_; }
+  double drag_scale() const { return drag_scale_; }
+
   const EntryModelConfig& config() const { return config_; }
   const Scaling& scaling() const { return scaling_; }
 
@@ -90,6 +99,8 @@ class EntryModel {
   EntryModelConfig config_;
   Scaling scaling_;
   double lift_drag_factor_;  // R0 Aref / (2 m)
+  double lift_scale_ = 1.0;  // see WithAeroScale()
+  double drag_scale_ = 1.0;
 };
 
 }  // namespace corridor::models

@@ -24,6 +24,8 @@ inline guidance::CycleRecord SampleCycle(int k) {
   c.tracking_iterations = 20 + k;
   c.tracking_status = "optimal_" + std::to_string(k);
   c.fallback = k % 2 == 1;
+  c.lift_estimate = 0.9 + 0.0125 * k;
+  c.drag_estimate = 1.1 - 0.0075 * k;
   return c;
 }
 

@@ -70,8 +70,14 @@ TEST(RecordTables, NameTheSchemaColumnsWithTheirUnits) {
       {"tracking_iterations", ""},
       {"tracking_status", ""},
       {"fallback", ""},
+      {"lift_estimate", "1"},
+      {"drag_estimate", "1"},
   };
   EXPECT_EQ(cycles, expected_cycles);
+  // The journal payloads encode these tables in this order: a change to
+  // them must come with a new payload version, so that a resume refuses a
+  // journal of the old layout instead of reading it as a torn tail.
+  EXPECT_EQ(kPayloadVersion, 6u);
 }
 
 TEST(RecordTables, TimingColumnsAreTheSolveAndWallTimes) {
@@ -208,7 +214,9 @@ TEST(CycleJson, HasEveryFieldUnderItsStoreName) {
                                    {"tracking_solve_s", c.tracking_solve_s},
                                    {"tracking_iterations", c.tracking_iterations},
                                    {"tracking_status", c.tracking_status},
-                                   {"fallback", c.fallback}};
+                                   {"fallback", c.fallback},
+                                   {"lift_estimate", c.lift_estimate},
+                                   {"drag_estimate", c.drag_estimate}};
   EXPECT_EQ(CycleJson(c), expected);
   EXPECT_TRUE(CycleJson(c)["fallback"].is_boolean());
 }

@@ -160,6 +160,12 @@ TEST_F(ClosedLoop, OfflineTrackingUnderCase2StaysNearTheAttainableBounds) {
   EXPECT_GE(o.report.margin_normal_load, 0.0);
   EXPECT_GE(o.report.margin_dynamic_pressure, -0.03);
   EXPECT_GE(o.report.margin_heat_rate, FullLiftUpHeatMargin(setup) - 0.01);
+  // Offline guidance predicts with the nominal model by default (the
+  // in-flight aerodynamic estimate is off offline, docs/guidance.md).
+  for (const CycleRecord& r : o.cycles) {
+    EXPECT_EQ(r.lift_estimate, 1.0) << r.cycle;
+    EXPECT_EQ(r.drag_estimate, 1.0) << r.cycle;
+  }
 }
 
 TEST_F(ClosedLoop, OfflineTrackingLinearizedAboutThePlanUnderCase1) {
@@ -179,14 +185,14 @@ TEST_F(ClosedLoop, OfflineTrackingLinearizedAboutThePlanUnderCase1) {
   EXPECT_NEAR(o.report.flight_path_error_deg, 0.0, 0.578);
 }
 
-// Measured with exact references (miss, final altitude error, cycles whose
-// reference SOCP needed the elastic retry, tracking IPM iterations summed
-// over the 20 cycles): case 1 0.89 km, -156 m, 0, 535; case 2 1.69 km,
-// -1574 m, 4, 654. The miss and iteration bounds are 2 % above those.
-// Case 2's altitude error is physics, not tracking: the last cycle is flown
-// open loop for 80 s with lift and drag 10 % below the nominal models, and
-// the vehicle sinks below the plan (-1197 m with trapezoid references,
-// -997 m with 40 cycles of 40 s; docs/guidance.md), so its bound is 1600 m.
+// Measured with exact references and the in-flight aerodynamic estimate
+// (miss, final altitude error, cycles whose reference SOCP needed the
+// elastic retry, tracking IPM iterations summed over the 20 cycles): case 1
+// 0.30 km, -83 m, 0, 320; case 2 0.18 km, -149 m, 3, 403. The miss and
+// iteration bounds are 3 % above those; the altitude bound is issue 13's
+// 500 m. Without the estimate (aero_estimate_gain 0) case 2 ended 1574 m
+// low: every plan predicted with the nominal models while the vehicle has
+// 10 % less lift and drag, and the last cycle flies 80 s open loop.
 TEST_F(ClosedLoop, OnlineTrackingReachesTargetUnderCase1And2) {
   struct Case {
     const char* name;
@@ -194,7 +200,7 @@ TEST_F(ClosedLoop, OnlineTrackingReachesTargetUnderCase1And2) {
     int elastic_cycles, tracking_iterations;
   };
   for (const Case& c :
-       {Case{"case1", 0.91e3, 500.0, 2, 546}, Case{"case2", 1.72e3, 1600.0, 4, 667}}) {
+       {Case{"case1", 0.31e3, 500.0, 0, 330}, Case{"case2", 0.19e3, 500.0, 3, 415}}) {
     const char* name = c.name;
     const TrialSetup setup = Setup(name);
     const TrialOutcome o = FlyClosed(true, setup);
@@ -225,14 +231,18 @@ TEST_F(ClosedLoop, OnlineTrackingReachesTargetUnderCase1And2) {
     EXPECT_LE(inaccurate, 1) << name;
     EXPECT_LE(elastic, c.elastic_cycles) << name;
     EXPECT_LE(iterations, c.tracking_iterations) << name;
-    // Under both cases the last cycle's exact reference is infeasible from the
-    // dispersed state (80 s cannot remove the remaining terminal error); the
-    // elastic retry gives it a reference instead of a fallback. Measured
-    // without the widening retries (reference_infeasibility_retries off):
-    // case 1 cycles 18 and 19 elastic (with them every exact reference was
-    // feasible), case 2 cycles 0, 2, 3 and 19.
+    // With the estimate the last cycle's exact reference is feasible under
+    // both cases (without it, it was infeasible and solved elastic).
     ASSERT_EQ(o.cycles.size(), 20u);
-    EXPECT_EQ(o.cycles.back().reference_status == "elastic_optimal", c.elastic_cycles > 0) << name;
+    EXPECT_EQ(o.cycles.back().reference_status, "optimal") << name;
+    // Without navigation errors the sensed-to-model ratio is the product of
+    // the density and coefficient multipliers (1.05^2 under case 1, 0.95^2
+    // under case 2); the filter (gain 0.5 per cycle) has converged to it by
+    // the last cycle. The entry cycle senses too little drag to update.
+    const double product = setup.environment.density_multiplier * setup.environment.lift_multiplier;
+    EXPECT_EQ(o.cycles.front().lift_estimate, 1.0) << name;
+    EXPECT_NEAR(o.cycles.back().lift_estimate, product, 1e-4) << name;
+    EXPECT_NEAR(o.cycles.back().drag_estimate, product, 1e-4) << name;
     EXPECT_FALSE(o.cycles.back().fallback) << name;
   }
 }
@@ -504,6 +514,9 @@ TEST(ClosedLoopSettingsParsing, SeedMethodSetsThePrintedGuidance) {
   EXPECT_EQ(s.recovery_iterations, 0);
   EXPECT_FALSE(s.reference_infeasibility_retries);
   EXPECT_FALSE(s.linearize_about_plan);
+  EXPECT_FALSE(d.aero_estimate_gain.has_value());
+  ASSERT_TRUE(s.aero_estimate_gain.has_value());
+  EXPECT_EQ(*s.aero_estimate_gain, 0.0);
   // What seed mode keeps: Corridor's bank-error bound (per mode), tolerance,
   // path slack and the optimizer's settings.
   EXPECT_FALSE(s.tracking.bank_error_max_deg.has_value());

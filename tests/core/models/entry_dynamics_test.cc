@@ -286,5 +286,56 @@ TEST(EntryModel, DriftPlusRotationEqualsPlant) {
   }
 }
 
+// A model with its lift and drag scaled (guidance's in-flight estimate) is
+// the unscaled model flown in an environment with those coefficient
+// multipliers: the same accelerations, derivatives and normal load. Density
+// is not scaled, so the heat rate and dynamic pressure stay the unscaled
+// model's. A scaled model's Jacobian is still its drift's derivative.
+TEST(EntryModel, AeroScaleActsAsCoefficientMultipliers) {
+  const EntryModel model = MakeModel();
+  const EntryModel scaled = model.WithAeroScale(0.9025, 1.1025);
+  EXPECT_EQ(scaled.lift_scale(), 0.9025);
+  EXPECT_EQ(scaled.drag_scale(), 1.1025);
+  EnvironmentDispersion env;
+  env.lift_multiplier = 0.9025;
+  env.drag_multiplier = 1.1025;
+  EnvironmentDispersion extra;  // on top of the scales
+  extra.lift_multiplier = 1.04;
+  extra.drag_multiplier = 0.97;
+  EnvironmentDispersion both;
+  both.lift_multiplier = 0.9025 * 1.04;
+  both.drag_multiplier = 1.1025 * 0.97;
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Vector7 x = RandomState(model.scaling(), rng);
+    const Vector6 expected = model.PlantDerivatives(x.head<6>(), x[kSigma], env);
+    const Vector7 sum = scaled.Drift(x) + scaled.RotationTerms(x);
+    EXPECT_LT((sum.head<6>() - expected).norm(), 1e-14 * (1.0 + expected.norm()));
+    EXPECT_LT((scaled.PlantDerivatives(x.head<6>(), x[kSigma], {}) - expected).norm(),
+              1e-14 * (1.0 + expected.norm()));
+    const Vector6 composed = model.PlantDerivatives(x.head<6>(), x[kSigma], both);
+    EXPECT_LT((scaled.PlantDerivatives(x.head<6>(), x[kSigma], extra) - composed).norm(),
+              1e-13 * (1.0 + composed.norm()));
+    const AeroAccelerations a = scaled.Aero(x[kR], x[kV]);
+    const AeroAccelerations b = model.Aero(x[kR], x[kV]);
+    EXPECT_NEAR(a.lift_g, 0.9025 * b.lift_g, 1e-14 * b.lift_g);
+    EXPECT_NEAR(a.drag_g, 1.1025 * b.drag_g, 1e-14 * b.drag_g);
+    const PathValues p = scaled.Path(x);
+    const PathValues q = model.Path(x, env);
+    const PathValues nominal = model.Path(x);
+    EXPECT_DOUBLE_EQ(p.normal_load_g, q.normal_load_g);
+    EXPECT_DOUBLE_EQ(p.normal_load_gradient[kR], q.normal_load_gradient[kR]);
+    EXPECT_EQ(p.heat_rate_W_m2, nominal.heat_rate_W_m2);
+    EXPECT_EQ(p.dynamic_pressure_Pa, nominal.dynamic_pressure_Pa);
+    if (std::abs(model.scaling().SpeedToSi(x[kV]) - 4570.0) < 1.0) continue;
+    const Matrix7 analytic = scaled.Jacobian(x, true);
+    const Matrix7 fd = FiniteDifferenceJacobian(scaled, x, true);
+    const double scale = std::max(1.0, fd.cwiseAbs().maxCoeff());
+    EXPECT_LT((analytic - fd).cwiseAbs().maxCoeff(), 1e-6 * scale) << trial;
+  }
+  EXPECT_THROW(model.WithAeroScale(0.0, 1.0), std::exception);
+  EXPECT_THROW(model.WithAeroScale(1.0, std::nan("")), std::exception);
+}
+
 }  // namespace
 }  // namespace corridor::models
