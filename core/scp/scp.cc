@@ -73,6 +73,9 @@ class Transcription {
     discretization_.linearize_rotation = false;
     proximal_ = settings.algorithm == Algorithm::kBasic && settings.proximal_weight > 0.0;
     elastic_ = problem.elastic_weight > 0.0;
+    penalty_ =
+        settings.algorithm == Algorithm::kTrustRegion && settings.terminal_penalty && !elastic_;
+    terminal_weight_ = penalty_ ? settings.terminal_penalty_weight : settings.merit_terminal_weight;
     target_[0] = s_.RadiusFromAltitude(problem.target.altitude_m);
     target_[1] = problem.target.longitude_deg * kDegToRad;
     target_[2] = problem.target.latitude_deg * kDegToRad;
@@ -132,8 +135,8 @@ class Transcription {
       eta_norm_ = b.AddVariables(1);
     }
     rate_norm_ = b.AddVariables(1);
+    if (elastic_ || penalty_) terminal_elastic_ = b.AddVariables(5);
     if (elastic_) {
-      terminal_elastic_ = b.AddVariables(5);
       path_elastic_ = b.AddVariables(nodes_);
     }
     auto var = [](int index, double coefficient) {
@@ -151,12 +154,14 @@ class Transcription {
       const int j = kTerminalStates[t];
       const double reach = 0.3 * terminal_reach_scale_ * (line_search ? reach_[j] : delta[j]);
       const double from = ref.x.back()[j];
-      const double goal = settings_.terminal_continuation
+      const double goal = settings_.terminal_continuation && !penalty_
                               ? std::clamp(target_[t], from - reach, from + reach)
                               : target_[t];
       if (goal != target_[t]) terminal_exact_ = false;
       terminal_goal_[t] = goal;
-      if (elastic_) continue;  // |x_N,j - goal| <= e_t below, with the orthant rows
+      // Elastic or penalized: |x_N,j - goal| <= tol_j e_t below, with the
+      // orthant rows.
+      if (elastic_ || penalty_) continue;
       b.AddEquality(var(v.state(n_, j), 1.0) - socp::AffineExpression(goal));
     }
     // The dynamics (5.49 or the exact discretization), relaxed by the
@@ -195,7 +200,7 @@ class Transcription {
         le({{v.bank_rate(i + 1), -1.0}, {v.bank_rate(i), 1.0}}, accel * dt_);
       }
     }
-    if (elastic_) {
+    if (elastic_ || penalty_) {
       // e_t in units of the convergence tolerance: |x_N,j - goal| <= tol_j e_t.
       for (int t = 0; t < 5; ++t) {
         const int j = kTerminalStates[t];
@@ -264,6 +269,10 @@ class Transcription {
       for (int t = 0; t < 5; ++t) objective.Add(terminal_elastic_ + t, problem_.elastic_weight);
       for (int i = 0; i < nodes_; ++i)
         objective.Add(path_elastic_ + i, 1e3 * problem_.elastic_weight);
+    }
+    if (penalty_) {  // mu_T sum_j |x_N,j - target_j| = mu_T sum_j tol_j e_j
+      for (int t = 0; t < 5; ++t)
+        objective.Add(terminal_elastic_ + t, terminal_weight_ * tolerance_[kTerminalStates[t]]);
     }
     if (line_search) objective.Add(slack_norm_, settings_.slack_weight);
     if (trust_region) objective.Add(eta_norm_, settings_.virtual_control_weight);
@@ -381,7 +390,25 @@ class Transcription {
   }
 
   // The predicted merit (5.83) about the reference of the last Build().
-  double ModelMerit(const Iterate& z) const { return MeritValue(ModelTerms(z), settings_); }
+  double ModelMerit(const Iterate& z) const {
+    return MeritValue(ModelTerms(z), settings_, terminal_weight_);
+  }
+
+  // Whether the subproblems penalize the terminal conditions
+  // (ScpSettings::terminal_penalty), and with which weight.
+  bool terminal_penalty() const { return penalty_; }
+  double terminal_weight() const { return terminal_weight_; }
+  void set_terminal_weight(double w) { terminal_weight_ = w; }
+
+  // Whether z's final node meets every terminal condition within the
+  // convergence tolerance.
+  bool TerminalMet(const Iterate& z) const {
+    for (int t = 0; t < 5; ++t) {
+      const int j = kTerminalStates[t];
+      if (!(std::abs(z.x.back()[j] - target_[t]) <= tolerance_[j])) return false;
+    }
+    return true;
+  }
 
   double HeatLoadSeedUnits(const Iterate& z) const {
     double q = 0.0;
@@ -425,7 +452,7 @@ class Transcription {
   // penalized with weight mu_T (merit_terminal_weight): it is zero once the exact
   // conditions are imposed, and while the terminal continuation is active it
   // makes progress toward the target count as a decrease.
-  double Merit(const Iterate& z) const { return MeritValue(Terms(z), settings_); }
+  double Merit(const Iterate& z) const { return MeritValue(Terms(z), settings_, terminal_weight_); }
 
   // The slack penalty of the line search and the control regularization.
   double ObjectiveExtras(const Iterate& z) const {
@@ -461,6 +488,8 @@ class Transcription {
   Vector7 reach_;
   Vector7 tolerance_;  // the convergence tolerance, dimensionless
   bool elastic_ = false;
+  bool penalty_ = false;          // the trust region's terminal penalty
+  double terminal_weight_ = 0.0;  // mu_T of the merits (and of the penalty)
   double terminal_goal_[5] = {};
   bool terminal_exact_ = true;
   bool proximal_ = false;
@@ -498,7 +527,8 @@ constexpr EnumName<ScpStatus> kStatusNames[] = {
     {ScpStatus::kConverged, "converged"},
     {ScpStatus::kMaxIterations, "max_iterations"},
     {ScpStatus::kSolverFailure, "solver_failure"},
-    {ScpStatus::kLineSearchFailure, "line_search_failure"}};
+    {ScpStatus::kLineSearchFailure, "line_search_failure"},
+    {ScpStatus::kTerminalUnreachable, "terminal_unreachable"}};
 constexpr EnumName<Method> kMethodNames[] = {{Method::kCorridor, "corridor"},
                                              {Method::kSeed, "seed"}};
 constexpr EnumName<InitialGuessKind> kInitialGuessNames[] = {
@@ -539,6 +569,7 @@ void ApplySeedMethod(ScpSettings& s) {
   s.proximal_weight = 0.0;
   s.step_acceleration = false;
   s.terminal_continuation = false;
+  s.terminal_penalty = false;
   s.infeasibility_retries = false;
   s.merit_terminal_weight = 0.0;
   s.initial_guess_bank_deg.reset();
@@ -597,10 +628,14 @@ LineSearchResult GoldsteinLineSearch(const std::function<double(double)>& merit_
   return best;
 }
 
-double MeritValue(const MeritTerms& t, const ScpSettings& s) {
+double MeritValue(const MeritTerms& t, const ScpSettings& s, double terminal_weight) {
   return t.objective + s.virtual_control_weight * t.virtual_control_norm +
-         s.merit_dynamics_weight * t.dynamics_l1 + s.merit_terminal_weight * t.terminal_l1 +
+         s.merit_dynamics_weight * t.dynamics_l1 + terminal_weight * t.terminal_l1 +
          s.merit_path_weight * t.path_l1;
+}
+
+double MeritValue(const MeritTerms& t, const ScpSettings& s) {
+  return MeritValue(t, s, s.merit_terminal_weight);
 }
 
 TrustRegionStep EvaluateTrustRegionStep(double merit_reference, double merit_candidate,
@@ -631,6 +666,7 @@ constexpr ScpRealSetting kRealSettings[] = {
     {"merit_dynamics_weight", &ScpSettings::merit_dynamics_weight, 1e-12, 1e12},
     {"merit_path_weight", &ScpSettings::merit_path_weight, 1e-12, 1e12},
     {"merit_terminal_weight", &ScpSettings::merit_terminal_weight, 0.0, 1e12},
+    {"terminal_penalty_weight", &ScpSettings::terminal_penalty_weight, 1e-6, 1e12},
     {"control_regularization", &ScpSettings::control_regularization, 0.0, 1e6},
     {"proximal_weight", &ScpSettings::proximal_weight, 0.0, 1e6},
     {"proximal_decay", &ScpSettings::proximal_decay, kProximalDecayMin, 1.0},
@@ -700,6 +736,7 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
                                    "initial_guess_bank_deg",
                                    "initial_guess",
                                    "terminal_continuation",
+                                   "terminal_penalty",
                                    "infeasibility_retries"};
   for (const ScpIntegerSetting& d : kIntegerSettings) keys.emplace_back(d.key);
   for (const ScpRealSetting& d : kRealSettings) keys.emplace_back(d.key);
@@ -757,6 +794,7 @@ ScpSettings ParseScpSettings(const ConfigNode& node) {
                                             "optimizer.initial_guess");
   }
   s.terminal_continuation = node.GetBool("terminal_continuation", s.terminal_continuation);
+  s.terminal_penalty = node.GetBool("terminal_penalty", s.terminal_penalty);
   s.infeasibility_retries = node.GetBool("infeasibility_retries", s.infeasibility_retries);
   return s;
 }
@@ -959,6 +997,7 @@ struct ScpOptimizer::State {
   Iterate ref;
   double merit_ref = 0.0;
   double radius_scale = 1.0;
+  int terminal_raises = 0;  // of the terminal penalty (ScpSettings::terminal_penalty)
   // Adaptive proximal weight (basic algorithm): halved after an iteration
   // whose largest normalized change shrank by at least the decay factor,
   // doubled when it did not (a stall or a cycle), within [w/64, 64 w].
@@ -1080,6 +1119,27 @@ struct ScpOptimizer::State {
     return ref;
   }
 
+  // The trust region converged on z with the terminal conditions missed:
+  // the terminal penalty grows, the radius restarts, or, after the last
+  // raise, the run ends kTerminalUnreachable (ScpSettings::terminal_penalty).
+  void RaiseTerminalPenalty(const Iterate& z) {
+    if (terminal_raises == kTerminalPenaltyRaises) {
+      const Vector7 last = z.x.back();
+      result.message = fmt::format(
+          "the trust-region steps converged {:.0f} m, {:.3f} deg of longitude and {:.3f} deg of "
+          "latitude from the target at the largest terminal penalty ({:g}): the target is out "
+          "of reach from this start",
+          s.AltitudeFromRadius(last[models::kR]) - problem.target.altitude_m,
+          last[models::kTheta] * kRadToDeg - problem.target.longitude_deg,
+          last[models::kPhi] * kRadToDeg - problem.target.latitude_deg, tr.terminal_weight());
+      Finish(ScpStatus::kTerminalUnreachable);
+      return;
+    }
+    ++terminal_raises;
+    tr.set_terminal_weight(tr.terminal_weight() * kTerminalPenaltyGrowth);
+    radius_scale = 1.0;
+  }
+
   // Ends the run with `status` (the message, if any, already set).
   void Finish(ScpStatus status) {
     result.status = status;
@@ -1147,6 +1207,19 @@ bool ScpOptimizer::Step() {
   IterationRecord rec;
   rec.iteration = k;
   const socp::Result sol = st.SolveSubproblem(rec);
+  // Under the terminal penalty a subproblem the solver cannot solve is a
+  // rejected trust-region step: the radius shrinks and the next iteration
+  // tries again (ScpSettings::terminal_penalty).
+  if (!UsableSolution(sol) && st.tr.terminal_penalty() && k < settings.max_iterations &&
+      st.radius_scale * settings.trust_region_shrink >= kTrustRegionMinScale) {
+    rec.accepted = false;
+    rec.merit = st.merit_ref;
+    st.result.history.push_back(rec);
+    st.result.iterations = k;
+    st.radius_scale *= settings.trust_region_shrink;
+    st.elapsed_s += Seconds(start);
+    return true;
+  }
   if (!UsableSolution(sol)) {
     rec.accepted = false;
     st.result.history.push_back(rec);
@@ -1163,8 +1236,12 @@ bool ScpOptimizer::Step() {
   rec.max_change = ToSiPerState(change, st.s);
   // Convergence (5.74, 5.81) is judged on the full step z - ref, once the
   // exact terminal conditions apply.
-  const bool small =
-      k > 1 && st.tr.terminal_exact() && (change.array() <= st.tolerance.array()).all();
+  bool small = k > 1 && st.tr.terminal_exact() && (change.array() <= st.tolerance.array()).all();
+  // Under the terminal penalty, small steps with the target missed are a
+  // stationary point of too light a penalty: raise it and restart the
+  // trust region (ScpSettings::terminal_penalty).
+  const bool raise = small && st.tr.terminal_penalty() && !st.tr.TerminalMet(z);
+  if (raise) small = false;
   const double normalized_change = (change.array() / st.tolerance.array()).maxCoeff();
   Iterate accepted = z;
   switch (settings.algorithm) {
@@ -1186,7 +1263,11 @@ bool ScpOptimizer::Step() {
       }
       break;
     case Algorithm::kTrustRegion:
-      if (!small) accepted = st.AcceptTrustRegion(z, rec);
+      if (raise) {
+        st.RaiseTerminalPenalty(z);
+      } else if (!small) {
+        accepted = st.AcceptTrustRegion(z, rec);
+      }
       break;
   }
   rec.defect_norm = st.tr.Defects(accepted).second;
@@ -1202,7 +1283,7 @@ bool ScpOptimizer::Step() {
   st.merit_ref = rec.merit;
   if (small) {
     st.Finish(ScpStatus::kConverged);
-  } else if (k >= settings.max_iterations) {
+  } else if (!st.finished && k >= settings.max_iterations) {
     st.Finish(ScpStatus::kMaxIterations);
   }
   st.elapsed_s += Seconds(start);

@@ -196,6 +196,27 @@ struct ScpSettings {
   // terminal continuation counts as a decrease. Corridor's default is
   // mu_1's 100 (docs/scp.md compares other weights).
   double merit_terminal_weight = 100.0;
+  // Trust region (Algorithm 5.3), a Corridor change: every subproblem
+  // penalizes the terminal conditions, terminal_penalty_weight times the l1
+  // distance of the final node from the target (dimensionless), instead of
+  // imposing them as equalities under the terminal continuation, and the
+  // merit functions weigh the terminal error with the same weight. The
+  // subproblem then minimizes the model merit its ratio test measures
+  // against, so the predicted decrease is never negative; with hard
+  // conditions it was negative whenever reaching the target cost more
+  // virtual control than the merit paid for the progress, the steps were
+  // rejected and the radius shrank to nothing (7 of the 39 sweep cells at
+  // the iteration limit, docs/scp.md). A run whose steps fall within the
+  // tolerance while the terminal error exceeds it is at a stationary point
+  // of too light a penalty: the weight is multiplied by
+  // kTerminalPenaltyGrowth and the trust region restarts from its initial
+  // size, at most kTerminalPenaltyRaises times; after that the run ends
+  // kTerminalUnreachable. A subproblem the solver cannot solve is a rejected
+  // step (the radius shrinks) instead of the end of the run. false: the hard
+  // conditions, the continuation and merit_terminal_weight, as before (the
+  // printed method: false).
+  bool terminal_penalty = true;
+  double terminal_penalty_weight = 1e4;
   // State bounds (5.43) in user units.
   double altitude_min_m = 0.0;
   double altitude_max_m = 200e3;
@@ -288,6 +309,9 @@ struct MeritTerms {
 };
 // J + w_eta ||eta|| + mu_1 dynamics + mu_T terminal + mu_2 path.
 double MeritValue(const MeritTerms& terms, const ScpSettings& settings);
+// The same with the terminal error weighted by `terminal_weight` instead of
+// settings.merit_terminal_weight (the trust region's terminal penalty).
+double MeritValue(const MeritTerms& terms, const ScpSettings& settings, double terminal_weight);
 
 // Algorithm 5.3, step 4: the actual decrease phi(z^{k-1}) - phi(z^k), the
 // predicted decrease phi^(z^{k-1}) - phi^(z^k), their ratio (+-infinity for a
@@ -338,7 +362,25 @@ inline constexpr const char* kNonFiniteLinearization = "non_finite_linearization
 
 // kLineSearchFailure: no tested step length decreased the merit enough
 // (GoldsteinLineSearch); the result is the last accepted iterate.
-enum class ScpStatus { kConverged, kMaxIterations, kSolverFailure, kLineSearchFailure };
+// kTerminalUnreachable: the trust-region steps converged with the terminal
+// conditions violated at the largest terminal penalty
+// (ScpSettings::terminal_penalty): a stationary point at which the target is
+// out of reach of the penalized problem, typically an infeasible mission.
+enum class ScpStatus {
+  kConverged,
+  kMaxIterations,
+  kSolverFailure,
+  kLineSearchFailure,
+  kTerminalUnreachable
+};
+
+// The terminal penalty's growth factor and the number of raises
+// (ScpSettings::terminal_penalty).
+inline constexpr double kTerminalPenaltyGrowth = 10.0;
+inline constexpr int kTerminalPenaltyRaises = 3;
+// A trust-region run whose radius falls below this fraction of the initial
+// trust region after unsolvable subproblems ends kSolverFailure.
+inline constexpr double kTrustRegionMinScale = 1e-6;
 const char* ToString(ScpStatus status);
 
 // The optimization problem: start state (at t0) and the mission's target,

@@ -45,6 +45,8 @@ ROWS = {
                                None, None),
     "no step acceleration": ({"discretization": "exact", "step_acceleration": False}, ["basic"],
                              ["min-heat-load"]),
+    "no terminal penalty": ({"discretization": "exact", "terminal_penalty": False},
+                            ["trust-region"], None),
     "no infeasibility retries": ({"discretization": "exact", "infeasibility_retries": False},
                                  None, None),
     "no terminal error in merit": ({"discretization": "exact", "merit_terminal_weight": 0.0},
@@ -175,6 +177,31 @@ def print_summary(cache, missions, rows, objectives, algorithms):
                       f"{sum(r['wall_s'] for _, r, _ in pairs):.0f} s |")
 
 
+def grid_cell(r):
+    """One cell of the --grid table: iterations (or the status when not
+    converged), the optimum and the flown miss."""
+    if r is None:
+        return "-"
+    if "iterations" not in r:
+        return f"**{r['status']}**"
+    it = str(r["iterations"]) if r["converged"] else f"**{r['status']}** ({r['iterations']})"
+    return f"{it}, {fmt_objective(r)}, {r['flown_miss_m'] / 1e3:.2g} km"
+
+
+def print_grid(cache, missions, row, objectives, algorithms):
+    short = {"min-final-speed": "min V", "min-heat-load": "min Q", "max-final-speed": "max V"}
+    alg = {"basic": "basic", "line-search": "LS", "trust-region": "TR"}
+    pairs = [(o, a) for o in objectives for a in algorithms]
+    print("| mission | " + " | ".join(f"{short.get(o, o)} {alg.get(a, a)}" for o, a in pairs) + " |")
+    print("|---|" + "---|" * len(pairs))
+    for m, _ in missions:
+        print(f"| {m} | " + " | ".join(grid_cell(cache.get((m, row, o, a))) for o, a in pairs) +
+              " |")
+    print("| converged | " + " | ".join(
+        f"{sum(1 for m, _ in missions if cache.get((m, row, o, a), {}).get('converged'))} / "
+        f"{len(missions)}" for o, a in pairs) + " |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--corridor", default=os.path.join(ROOT, "build", "corridor"))
@@ -185,6 +212,9 @@ def main():
     ap.add_argument("--algorithms", default=",".join(ALGORITHMS))
     ap.add_argument("--timeout", type=float, default=900.0)
     ap.add_argument("--markdown", action="store_true", help="only print the tables from the cache")
+    ap.add_argument("--grid", metavar="ROW",
+                    help="only print one table from the cache: a line per mission, a cell per "
+                         "objective and algorithm (iterations, optimum, flown miss) for ROW")
     ap.add_argument("--summary", action="store_true",
                     help="only print, from the cache, each row against the default: per algorithm "
                     "and objective, the missions flown in both, converged in each, and the "
@@ -210,6 +240,9 @@ def main():
     objectives, algorithms = a.objectives.split(","), a.algorithms.split(",")
     if a.converged:
         print_converged(cache, missions, rows, objectives, algorithms)
+        return
+    if a.grid:
+        print_grid(cache, missions, a.grid, objectives, algorithms)
         return
     if a.summary:
         print_summary(cache, missions, rows, objectives, algorithms)

@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "bench/core/scp/mission_sweep.h"
@@ -622,6 +623,7 @@ TEST(ScpSettings, SeedMethodPresetThenExplicitKeys) {
   EXPECT_EQ(s.proximal_weight, 0.0);
   EXPECT_FALSE(s.StepAcceleration());
   EXPECT_FALSE(s.terminal_continuation);
+  EXPECT_FALSE(s.terminal_penalty);
   EXPECT_FALSE(s.infeasibility_retries);
   EXPECT_EQ(s.merit_terminal_weight, 0.0);
   EXPECT_EQ(s.initial_guess, InitialGuessKind::kConstantControl);
@@ -641,6 +643,7 @@ TEST(ScpSettings, SeedMethodPresetThenExplicitKeys) {
   EXPECT_EQ(c.method, Method::kCorridor);
   EXPECT_FALSE(c.infeasibility_retries);
   EXPECT_TRUE(c.terminal_continuation);
+  EXPECT_TRUE(c.terminal_penalty);
   EXPECT_EQ(c.proximal_weight, ScpSettings{}.proximal_weight);
   for (const char* bad : {"optimizer:\n  method: printed\n", "optimizer:\n  initial_guess: zero\n",
                           "optimizer:\n  initial_guess_bank_rate_deg_s: 120\n"}) {
@@ -798,6 +801,20 @@ TEST(Scp, FlownGridNodesAreThePlantStateAtTheNodeTimes) {
   }
 }
 
+// The benchmark mission retargeted to the sweep mission `name`
+// (bench/core/scp/mission_sweep.csv).
+Fixture SweepFixture(const std::string& name) {
+  const std::vector<sweep::SweepMission> missions = sweep::LoadSweep();
+  EXPECT_GE(missions.size(), 12u);
+  const auto it = std::find_if(missions.begin(), missions.end(),
+                               [&name](const sweep::SweepMission& m) { return m.name == name; });
+  if (it == missions.end()) throw std::runtime_error("no sweep mission " + name);
+  Fixture f;
+  f.mission = it->mission;
+  f.problem = ProblemFromMission(f.mission, f.model.scaling());
+  return f;
+}
+
 // A short subset of the mission sweep (bench/core/scp/mission_sweep.csv; the
 // whole sweep is bench_core_scp's sweep/ benchmarks and the table in
 // docs/scp.md): the 13 deg / 70.5 deg target with the trust-region
@@ -808,15 +825,7 @@ TEST(Scp, FlownGridNodesAreThePlantStateAtTheNodeTimes) {
 // the iteration limit); each meets its terminal and path constraints and
 // flies what it plans.
 TEST(ScpSweep, TrustRegionConvergesForTheOffsetTarget) {
-  const std::vector<sweep::SweepMission> missions = sweep::LoadSweep();
-  ASSERT_GE(missions.size(), 12u);
-  const auto it = std::find_if(missions.begin(), missions.end(), [](const sweep::SweepMission& m) {
-    return m.name == "lon13-lat70.5";
-  });
-  ASSERT_NE(it, missions.end());
-  Fixture f;
-  f.mission = it->mission;
-  f.problem = ProblemFromMission(f.mission, f.model.scaling());
+  const Fixture f = SweepFixture("lon13-lat70.5");
   const ScpResult max_v = RunScp(f, Objective::kMaxFinalSpeed, Algorithm::kTrustRegion);
   ASSERT_TRUE(max_v.converged()) << max_v.message;
   EXPECT_NEAR(max_v.objective_value, 947.69, 0.5);
@@ -826,6 +835,54 @@ TEST(ScpSweep, TrustRegionConvergesForTheOffsetTarget) {
   ASSERT_TRUE(heat.converged()) << heat.message;
   ExpectFeasible(f, heat);
   ExpectFlownMatchesOptimized(f, heat);
+}
+
+// The mission of the sweep on which every objective stopped at the
+// trust-region iteration limit, 27-28 km short of the target, while the
+// subproblems imposed the terminal conditions as equalities under the
+// continuation (docs/scp.md). With the terminal penalty
+// (ScpSettings::terminal_penalty) min V(tf) converges there, meets the
+// terminal and path constraints and flies what it plans.
+TEST(ScpSweep, TrustRegionConvergesWhereTheHardTerminalConditionsStalled) {
+  const Fixture f = SweepFixture("lon14-lat71");
+  const ScpResult r = RunScp(f, Objective::kMinFinalSpeed, Algorithm::kTrustRegion);
+  ASSERT_TRUE(r.converged()) << r.message;
+  ExpectFeasible(f, r);
+  ExpectFlownMatchesOptimized(f, r);
+  // Without the penalty the run stalls as before.
+  ScpSettings hard;
+  hard.objective = Objective::kMinFinalSpeed;
+  hard.algorithm = Algorithm::kTrustRegion;
+  hard.terminal_penalty = false;
+  EXPECT_FALSE(Optimize(f.model, f.problem, hard).converged());
+}
+
+// A terminal penalty too light for the target (100 on the 14 deg / 71 deg
+// mission at N = 100) first converges short of it: the steps fall within the
+// tolerance with the target missed. The penalty is then raised and the trust
+// region restarted until the run converges on the target.
+TEST(TrustRegion, ATooLightTerminalPenaltyIsRaisedUntilTheTargetIsMet) {
+  const Fixture f = SweepFixture("lon14-lat71");
+  ScpSettings s;
+  s.objective = Objective::kMaxFinalSpeed;
+  s.algorithm = Algorithm::kTrustRegion;
+  s.intervals = 100;
+  s.max_iterations = 80;
+  s.terminal_penalty_weight = 100.0;
+  const ScpResult r = Optimize(f.model, f.problem, s);
+  ASSERT_TRUE(r.converged()) << r.message;
+  ExpectFeasible(f, r);
+  // Some accepted iteration before the last had every change within the
+  // tolerance: a convergence refused because the target was missed.
+  const StateVectorSi tol = s.Tolerance();
+  int refused = 0;
+  for (std::size_t i = 0; i + 1 < r.history.size(); ++i) {
+    const IterationRecord& h = r.history[i];
+    bool within = h.accepted && h.iteration > 1;
+    for (std::size_t j = 0; j < 7; ++j) within = within && h.max_change[j] <= tol[j];
+    refused += within ? 1 : 0;
+  }
+  EXPECT_GE(refused, 1);
 }
 
 }  // namespace
