@@ -971,6 +971,34 @@ NodeTrajectory InitialGuess(const models::EntryModel& model, const ScpProblem& p
 // iteration: SolveSubproblem (with its infeasibility retries), one acceptance
 // rule per algorithm (AcceptBasic, AcceptLineSearch, AcceptTrustRegion) and
 // Finish.
+namespace {
+
+// The great-circle range (m) that full lift up (bank 0 from the start, the
+// nominal model, through the rate-limited actuator) flies from the
+// problem's start by its final time, minus the target's range from the
+// start; NaN when that flight fails. Full lift up flies about the farthest
+// downrange any bank history does, so a negative margin marks a target out
+// of reach (an indicator, not a proof: the planet rotates and the heading
+// is free).
+double LiftUpRangeMargin_m(const models::EntryModel& model, const ScpProblem& problem) {
+  const models::Scaling& s = model.scaling();
+  plant::PlantOptions options;
+  options.bank_rate_limit_deg_s = problem.limits.bank_rate_max_deg_s;
+  const plant::FlightState start =
+      plant::FlightState::FromScaled(problem.initial_state, problem.initial_time_s, s);
+  const plant::FlightSummary flight = plant::Fly(
+      model, {}, options, start, plant::BankCommand::Constant(0.0), problem.final_time_s, nullptr);
+  if (!flight.ok()) return std::numeric_limits<double>::quiet_NaN();
+  const double radius_m = model.config().planet.radius_m;
+  return mission::GreatCircleDistance_m(radius_m, start.longitude_deg, start.latitude_deg,
+                                        flight.final_state.longitude_deg,
+                                        flight.final_state.latitude_deg) -
+         mission::GreatCircleDistance_m(radius_m, start.longitude_deg, start.latitude_deg,
+                                        problem.target.longitude_deg, problem.target.latitude_deg);
+}
+
+}  // namespace
+
 struct ScpOptimizer::State {
   State(const models::EntryModel& m, const ScpProblem& p, const ScpSettings& st)
       : model(m),
@@ -1141,10 +1169,22 @@ struct ScpOptimizer::State {
   }
 
   // Ends the run with `status` (the message, if any, already set).
+  //
+  // A run that reaches the iteration limit with its target beyond the range
+  // of full lift up ends kTerminalUnreachable instead of kMaxIterations
+  // (LiftUpRangeMargin_m): the limit is then not the reason it failed.
   void Finish(ScpStatus status) {
     result.status = status;
     if (status == ScpStatus::kMaxIterations) {
       result.message = fmt::format("not converged within {} iterations", settings.max_iterations);
+      const double margin_m = LiftUpRangeMargin_m(model, problem);
+      if (margin_m < 0.0) {
+        result.status = ScpStatus::kTerminalUnreachable;
+        result.message += fmt::format(
+            ", and the target lies {:.0f} km beyond the range of full lift up from this start: "
+            "it is out of reach",
+            -margin_m / 1e3);
+      }
     }
     finished = true;
   }

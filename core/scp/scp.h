@@ -362,10 +362,12 @@ inline constexpr const char* kNonFiniteLinearization = "non_finite_linearization
 
 // kLineSearchFailure: no tested step length decreased the merit enough
 // (GoldsteinLineSearch); the result is the last accepted iterate.
-// kTerminalUnreachable: the trust-region steps converged with the terminal
-// conditions violated at the largest terminal penalty
-// (ScpSettings::terminal_penalty): a stationary point at which the target is
-// out of reach of the penalized problem, typically an infeasible mission.
+// kTerminalUnreachable: the target is out of reach. Either the trust-region
+// steps converged with the terminal conditions violated at the largest
+// terminal penalty (ScpSettings::terminal_penalty), a stationary point at
+// which the penalized problem cannot reach the target; or a run of any
+// algorithm reached max_iterations with the target beyond the range that
+// full lift up flies from the start (the message gives the shortfall).
 enum class ScpStatus {
   kConverged,
   kMaxIterations,

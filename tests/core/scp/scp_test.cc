@@ -885,5 +885,29 @@ TEST(TrustRegion, ATooLightTerminalPenaltyIsRaisedUntilTheTargetIsMet) {
   EXPECT_GE(refused, 1);
 }
 
+// A run that stops at the iteration limit with its target beyond the range
+// of full lift up ends kTerminalUnreachable and says by how much; one whose
+// target is within that range keeps kMaxIterations. The benchmark's target
+// at 12 deg of longitude is within it; at 60 deg it lies about 800 km beyond.
+TEST(Scp, AnIterationLimitWithTheTargetOutOfReachEndsTerminalUnreachable) {
+  for (const double longitude_deg : {12.0, 60.0}) {
+    Fixture f;
+    f.Retarget(longitude_deg, 70.0);
+    ScpSettings s;
+    s.objective = Objective::kMaxFinalSpeed;
+    s.algorithm = Algorithm::kTrustRegion;
+    s.intervals = 50;
+    s.max_iterations = 2;
+    const ScpResult r = Optimize(f.model, f.problem, s);
+    if (longitude_deg < 20.0) {
+      EXPECT_EQ(r.status, ScpStatus::kMaxIterations) << r.message;
+    } else {
+      EXPECT_EQ(r.status, ScpStatus::kTerminalUnreachable) << r.message;
+      EXPECT_NE(r.message.find("beyond the range of full lift up"), std::string::npos) << r.message;
+    }
+    EXPECT_FALSE(r.converged());
+  }
+}
+
 }  // namespace
 }  // namespace corridor::scp
