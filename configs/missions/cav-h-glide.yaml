@@ -84,4 +84,4 @@ optimizer:
   objective: min-final-speed
   algorithm: basic
   nodes: 200
-  max_iterations: 30
+  max_iterations: 100

@@ -68,4 +68,4 @@ optimizer:                      # trajectory optimization (corridor optimize); s
   objective: min-final-speed    # min-final-speed | max-final-speed | min-heat-load
   algorithm: basic              # basic | line-search | trust-region
   nodes: 200                    # N intervals (N + 1 nodes), 8 s steps
-  max_iterations: 30
+  max_iterations: 100

@@ -105,7 +105,10 @@ struct ScpSettings {
   // by default: the optimum flies what it plans (docs/scp.md); the guidance
   // tuning for exact references is in docs/guidance.md.
   Discretization discretization = Discretization::kExact;
-  int max_iterations = 30;
+  // 30 until lead8. The mission sweep's runs that converge take 5-85
+  // iterations, and a run that converges is the same under any larger
+  // limit (docs/scp.md, "The iteration limit").
+  int max_iterations = 100;
   // Algorithm 5.1's fixed trust region.
   StateVectorSi trust_region = {10e3, 20.0, 20.0, 500.0, 20.0, 20.0, 20.0};
   // Algorithm 5.3's initial trust region.

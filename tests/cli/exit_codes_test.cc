@@ -88,7 +88,7 @@ TEST_F(ExitCodes, Optimize) {
   const std::string few_steps = dir_->File("optimize-few-steps.yaml");
   WriteText(few_steps, ReplaceLine(ReplaceLine(ReadText(small), "  output_step_s: 20.0",
                                                "  output_step_s: 20.0\n  max_steps: 10"),
-                                   "  max_iterations: 30", "  max_iterations: 2"));
+                                   "  max_iterations: 100", "  max_iterations: 2"));
   const RunResult unverified = RunCorridor({"optimize", few_steps});
   EXPECT_EQ(unverified.exit_code, 3) << unverified;
   EXPECT_NE(unverified.err.find("flight check failed"), std::string::npos) << unverified;
@@ -96,8 +96,8 @@ TEST_F(ExitCodes, Optimize) {
   // the constant-control guess, no terminal continuation, no infeasibility
   // retries) meets an infeasible first subproblem on this mission.
   const std::string seed = dir_->File("optimize-seed.yaml");
-  WriteText(seed, ReplaceLine(ReadText(small), "  max_iterations: 30",
-                              "  max_iterations: 30\n  method: seed"));
+  WriteText(seed, ReplaceLine(ReadText(small), "  max_iterations: 100",
+                              "  max_iterations: 100\n  method: seed"));
   const RunResult failed = RunCorridor({"optimize", seed});
   EXPECT_EQ(failed.exit_code, 3) << failed;
   EXPECT_NE(failed.out.find("solver_failure"), std::string::npos) << failed;

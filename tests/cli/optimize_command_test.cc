@@ -362,7 +362,7 @@ TEST_F(OptimizeBadInput, MalformedMission) {
 
 TEST_F(OptimizeBadInput, MalformedOptimizerSection) {
   const std::string unknown =
-      Variant("opt-unknown", "  max_iterations: 30", "  max_iterations: 30\n  max_iteration: 5");
+      Variant("opt-unknown", "  max_iterations: 100", "  max_iterations: 100\n  max_iteration: 5");
   ExpectRejected({unknown}, {unknown, "optimizer.max_iteration"});
   const std::string nodes = Variant("opt-nodes",
                                     "  nodes: 200                    # N intervals "
@@ -375,7 +375,7 @@ TEST_F(OptimizeBadInput, MalformedOptimizerSection) {
               "  objective: fastest");
   ExpectRejected({objective}, {objective, "optimizer.objective"});
   const std::string iterations =
-      Variant("opt-iterations", "  max_iterations: 30", "  max_iterations: thirty");
+      Variant("opt-iterations", "  max_iterations: 100", "  max_iterations: thirty");
   ExpectRejected({iterations}, {iterations, "optimizer.max_iterations"});
 }
 

@@ -181,6 +181,7 @@ TEST(Scp, MinimumHeatLoadWithoutStepAccelerationCrawls) {
   s.objective = Objective::kMinHeatLoad;
   s.discretization = Discretization::kExact;
   s.step_acceleration = false;
+  s.max_iterations = 30;  // the limit before lead8 (the default is now 100)
   const ScpResult plain = Optimize(f.model, f.problem, s);
   const ScpResult accelerated = RunScp(f, Objective::kMinHeatLoad, Algorithm::kBasic);
   EXPECT_FALSE(plain.converged());
