@@ -1156,7 +1156,8 @@ struct ScpOptimizer::State {
       result.message = fmt::format(
           "the trust-region steps converged {:.0f} m, {:.3f} deg of longitude and {:.3f} deg of "
           "latitude from the target at the largest terminal penalty ({:g}): the target is out "
-          "of reach from this start",
+          "of the penalized problem's reach from this start (an infeasible mission, or "
+          "optimizer.terminal_penalty_weight too small)",
           s.AltitudeFromRadius(last[models::kR]) - problem.target.altitude_m,
           last[models::kTheta] * kRadToDeg - problem.target.longitude_deg,
           last[models::kPhi] * kRadToDeg - problem.target.latitude_deg, tr.terminal_weight());

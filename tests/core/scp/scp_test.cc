@@ -910,5 +910,23 @@ TEST(Scp, AnIterationLimitWithTheTargetOutOfReachEndsTerminalUnreachable) {
   }
 }
 
+// A terminal penalty far too light even after its three raises (1e-6 up to
+// 1e-3 on the benchmark at N = 50) converges short of the target each time:
+// the run ends kTerminalUnreachable and names the penalty it stopped at.
+TEST(TrustRegion, AStallShortOfTheTargetAtTheLargestPenaltyEndsTerminalUnreachable) {
+  const Fixture f;
+  ScpSettings s;
+  s.objective = Objective::kMaxFinalSpeed;
+  s.algorithm = Algorithm::kTrustRegion;
+  s.intervals = 50;
+  s.max_iterations = 200;
+  s.terminal_penalty_weight = 1e-6;
+  const ScpResult r = Optimize(f.model, f.problem, s);
+  EXPECT_EQ(r.status, ScpStatus::kTerminalUnreachable) << r.message;
+  EXPECT_LT(r.iterations, s.max_iterations);
+  EXPECT_NE(r.message.find("at the largest terminal penalty (0.001)"), std::string::npos)
+      << r.message;
+}
+
 }  // namespace
 }  // namespace corridor::scp
