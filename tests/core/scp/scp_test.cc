@@ -838,6 +838,17 @@ TEST(ScpSweep, TrustRegionConvergesForTheOffsetTarget) {
   ExpectFlownMatchesOptimized(f, heat);
 }
 
+// Trust-region settings for max V(tf) with `intervals` intervals and
+// `max_iterations` iterations (the tests of the terminal penalty).
+ScpSettings MaxSpeedTrustRegion(int intervals, int max_iterations) {
+  ScpSettings s;
+  s.objective = Objective::kMaxFinalSpeed;
+  s.algorithm = Algorithm::kTrustRegion;
+  s.intervals = intervals;
+  s.max_iterations = max_iterations;
+  return s;
+}
+
 // The mission of the sweep on which every objective stopped at the
 // trust-region iteration limit, 27-28 km short of the target, while the
 // subproblems imposed the terminal conditions as equalities under the
@@ -864,11 +875,7 @@ TEST(ScpSweep, TrustRegionConvergesWhereTheHardTerminalConditionsStalled) {
 // region restarted until the run converges on the target.
 TEST(TrustRegion, ATooLightTerminalPenaltyIsRaisedUntilTheTargetIsMet) {
   const Fixture f = SweepFixture("lon14-lat71");
-  ScpSettings s;
-  s.objective = Objective::kMaxFinalSpeed;
-  s.algorithm = Algorithm::kTrustRegion;
-  s.intervals = 100;
-  s.max_iterations = 80;
+  ScpSettings s = MaxSpeedTrustRegion(100, 80);
   s.terminal_penalty_weight = 100.0;
   const ScpResult r = Optimize(f.model, f.problem, s);
   ASSERT_TRUE(r.converged()) << r.message;
@@ -894,11 +901,7 @@ TEST(Scp, AnIterationLimitWithTheTargetOutOfReachEndsTerminalUnreachable) {
   for (const double longitude_deg : {12.0, 60.0}) {
     Fixture f;
     f.Retarget(longitude_deg, 70.0);
-    ScpSettings s;
-    s.objective = Objective::kMaxFinalSpeed;
-    s.algorithm = Algorithm::kTrustRegion;
-    s.intervals = 50;
-    s.max_iterations = 2;
+    ScpSettings s = MaxSpeedTrustRegion(50, 2);
     const ScpResult r = Optimize(f.model, f.problem, s);
     if (longitude_deg < 20.0) {
       EXPECT_EQ(r.status, ScpStatus::kMaxIterations) << r.message;
@@ -915,11 +918,7 @@ TEST(Scp, AnIterationLimitWithTheTargetOutOfReachEndsTerminalUnreachable) {
 // the run ends kTerminalUnreachable and names the penalty it stopped at.
 TEST(TrustRegion, AStallShortOfTheTargetAtTheLargestPenaltyEndsTerminalUnreachable) {
   const Fixture f;
-  ScpSettings s;
-  s.objective = Objective::kMaxFinalSpeed;
-  s.algorithm = Algorithm::kTrustRegion;
-  s.intervals = 50;
-  s.max_iterations = 200;
+  ScpSettings s = MaxSpeedTrustRegion(50, 200);
   s.terminal_penalty_weight = 1e-6;
   const ScpResult r = Optimize(f.model, f.problem, s);
   EXPECT_EQ(r.status, ScpStatus::kTerminalUnreachable) << r.message;
