@@ -11,10 +11,11 @@
 // intervals_per_cycle * (kG - k) intervals. The tracking solution is applied
 // on [t_k, t_k+1] as a piecewise-linear bank command through the rate-limited
 // actuator. The plant flies the true (dispersed) environment; guidance uses
-// nominal models and the navigated state (true state plus the navigation
-// error of the cycle). When an online cycle's tracking QCQP fails, the cycle
-// first re-plans its reference from a nominal flight (see
-// ClosedLoopSettings::recovery_iterations). When a convex solve still fails,
+// the nominal models (online: with lift and drag scaled by its in-flight
+// estimate, ClosedLoopSettings::aero_estimate_gain) and the navigated state
+// (true state plus the navigation error of the cycle). When an online
+// cycle's tracking QCQP fails, the cycle first re-plans its reference from a
+// nominal flight (see ClosedLoopSettings::recovery_iterations). When a convex solve still fails,
 // guidance keeps flying the last good command (and keeps the last good
 // reference) and records a fallback; a trial never crashes.
 

@@ -1,6 +1,8 @@
 #pragma once
 // The true environment a dispersed trial flies in, as multipliers on the
-// nominal models. Guidance never sees it: it plans with nominal models.
+// nominal models. Guidance never sees it: it plans with nominal models, or
+// (online) with its own estimate of the lift and drag from the sensed
+// accelerations (EntryModel::WithAeroScale).
 
 #include <vector>
 
