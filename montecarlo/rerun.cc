@@ -3,15 +3,38 @@
 #include <fmt/format.h>
 
 #include <cstring>
+#include <type_traits>
+#include <variant>
 
 #include "core/common/error.h"
 #include "core/h5/error.h"
+#include "montecarlo/record.h"
 #include "montecarlo/store.h"
 
 namespace corridor::montecarlo {
 namespace {
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Whether two cycle records agree in every field of CycleFields() that is
+// not a timing, doubles to the bit.
+bool SameCycle(const guidance::CycleRecord& x, const guidance::CycleRecord& y) {
+  for (const RecordField<guidance::CycleRecord>& f : CycleFields()) {
+    if (f.timing) continue;
+    bool same = true;
+    std::visit(
+        [&](auto member) {
+          if constexpr (std::is_same_v<std::remove_cvref_t<decltype(x.*member)>, double>) {
+            same = SameBits(x.*member, y.*member);
+          } else {
+            same = x.*member == y.*member;
+          }
+        },
+        f.member);
+    if (!same) return false;
+  }
+  return true;
+}
 
 std::string CompareVectors(const std::vector<double>& a, const std::vector<double>& b,
                            const std::string& what) {
@@ -77,12 +100,7 @@ std::string CompareRecords(const TrialRecord& a, const TrialRecord& b) {
   for (std::size_t i = 0; i < a.cycles.size(); ++i) {
     const guidance::CycleRecord& x = a.cycles[i];
     const guidance::CycleRecord& y = b.cycles[i];
-    if (x.cycle != y.cycle || !SameBits(x.time_s, y.time_s) ||
-        x.reference_iterations != y.reference_iterations ||
-        x.tracking_iterations != y.tracking_iterations ||
-        x.reference_status != y.reference_status || x.tracking_status != y.tracking_status ||
-        x.fallback != y.fallback || !SameBits(x.lift_estimate, y.lift_estimate) ||
-        !SameBits(x.drag_estimate, y.drag_estimate)) {
+    if (!SameCycle(x, y)) {
       return fmt::format("cycles[{}]", i);
     }
   }
