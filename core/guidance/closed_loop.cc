@@ -226,28 +226,27 @@ class ClosedLoopTrial final : public TrialLaw {
   scp::NodeTrajectory reference_;  // the reference in force
   plant::BankCommand command_;     // the last good command
   scp::NodeTrajectory last_plan_;  // the last good tracking plan
-  double lift_estimate_ = 1.0;     // the filtered sensed-to-model ratios
-  double drag_estimate_ = 1.0;
-  std::optional<models::EntryModel> estimated_;  // model_ with the estimates
+  // model_ with its lift and drag scaled by the filtered sensed-to-model
+  // ratios (EntryModel::lift_scale(), drag_scale()); unset until the first
+  // update.
+  std::optional<models::EntryModel> estimated_;
 };
 
 const models::EntryModel& ClosedLoopTrial::CycleModel(const CycleInput& in) {
+  const models::EntryModel& current = estimated_ ? *estimated_ : model_;
   const double gain = settings_.aero_estimate_gain.value_or(0.0);
-  if (gain <= 0.0 || !(in.sensed_aero.drag_g >= kAeroEstimateMinDrag_g)) {
-    return estimated_ ? *estimated_ : model_;
-  }
+  if (gain <= 0.0 || !(in.sensed_aero.drag_g >= kAeroEstimateMinDrag_g)) return current;
   const models::Vector7 x = in.navigated.ToScaled(model_.scaling());
   const models::AeroAccelerations predicted = model_.Aero(x[models::kR], x[models::kV]);
   if (!(predicted.lift_g > 0.0) || !(predicted.drag_g > 0.0) || !(in.sensed_aero.lift_g > 0.0)) {
-    return estimated_ ? *estimated_ : model_;
+    return current;
   }
-  auto filter = [gain](double& estimate, double ratio) {
-    ratio = std::clamp(ratio, kAeroEstimateMin, kAeroEstimateMax);
-    estimate += gain * (ratio - estimate);
+  auto filter = [gain](double estimate, double ratio) {
+    return estimate + gain * (std::clamp(ratio, kAeroEstimateMin, kAeroEstimateMax) - estimate);
   };
-  filter(lift_estimate_, in.sensed_aero.lift_g / predicted.lift_g);
-  filter(drag_estimate_, in.sensed_aero.drag_g / predicted.drag_g);
-  estimated_ = model_.WithAeroScale(lift_estimate_, drag_estimate_);
+  estimated_ =
+      model_.WithAeroScale(filter(current.lift_scale(), in.sensed_aero.lift_g / predicted.lift_g),
+                           filter(current.drag_scale(), in.sensed_aero.drag_g / predicted.drag_g));
   return *estimated_;
 }
 
@@ -264,8 +263,8 @@ CycleOutput ClosedLoopTrial::Cycle(const CycleInput& in) {
   CycleRecord rec;
   rec.cycle = k;
   rec.time_s = tk;
-  rec.lift_estimate = lift_estimate_;
-  rec.drag_estimate = drag_estimate_;
+  rec.lift_estimate = model.lift_scale();
+  rec.drag_estimate = model.drag_scale();
   // The per-cycle reference problem of online guidance: from the current
   // state to the (current) target over the remaining horizon.
   scp::ScpProblem problem;
